@@ -1,0 +1,41 @@
+"""Shared fixtures: short scenarios keep the unit tests fast."""
+
+from __future__ import annotations
+
+import pytest
+
+import ueejam
+
+
+@pytest.fixture(scope="session")
+def small() -> ueejam.Scenario:
+    """Case 1's geometry and jammer, flown in T = 40 s with 1 s slots (N = 40)."""
+    return ueejam.Scenario(T=40.0, dt=1.0)
+
+
+@pytest.fixture(scope="session")
+def small_two_jammers() -> ueejam.Scenario:
+    """A 60 s flight with two jammers, one of them near the source."""
+    return ueejam.Scenario(T=60.0, dt=1.0, jammers=((0.0, 0.0), (200.0, 800.0)))
+
+
+@pytest.fixture(scope="session")
+def small_solutions(small) -> dict[str, ueejam.Solution]:
+    """The three algorithms on the small scenario (solved once per test session)."""
+    bench = {alg: ueejam.solve(small, alg) for alg in ("max-throughput", "max-ee-no-jamming")}
+    bench["max-ee"] = ueejam.solve(small, "max-ee", benchmarks=list(bench.values()))
+    return bench
+
+
+@pytest.fixture(scope="session")
+def shared_cache(tmp_path_factory):
+    """One result cache for the session: the Table I runs are solved once and reused.
+
+    Exported as UEEJAM_CACHE_DIR, so notebooks run by papermill (in their own kernels)
+    use it too.
+    """
+    import os
+
+    path = os.environ.get("UEEJAM_TEST_CACHE") or str(tmp_path_factory.mktemp("ueejam-cache"))
+    os.environ["UEEJAM_CACHE_DIR"] = path
+    return path

@@ -1,0 +1,124 @@
+"""Algorithm 1 and the benchmarks on short scenarios: feasibility, monotonicity, the guarantee."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import ueejam
+from ueejam.algorithms import ALGORITHMS
+
+
+@pytest.mark.parametrize("algorithm", ALGORITHMS)
+def test_solutions_satisfy_eqs_1_to_7(small_solutions, algorithm):
+    sol = small_solutions[algorithm]
+    assert sol.algorithm == algorithm and sol.q.shape == sol.v.shape == sol.a.shape == (40, 2)
+    res = sol.metrics.residuals
+    assert max(res.values()) < 1e-6, res
+    speed = np.linalg.norm(sol.v, axis=1)
+    assert speed.min() >= 3.0 * (1 - 1e-6) and speed.max() <= 100.0 * (1 + 1e-6)
+    assert np.linalg.norm(sol.a, axis=1).max() <= 5.0 * (1 + 1e-6)
+    np.testing.assert_allclose(sol.q[-1], (500.0, 0.0), atol=1e-4)
+    assert sol.converged and sol.solves >= 1
+
+
+def test_max_ee_is_no_worse_than_both_benchmarks(small_solutions):
+    ee = {alg: s.metrics.energy_efficiency for alg, s in small_solutions.items()}
+    assert ee["max-ee"] >= ee["max-ee-no-jamming"] and ee["max-ee"] >= ee["max-throughput"]
+    thr = {alg: s.metrics.sum_throughput_kbit for alg, s in small_solutions.items()}
+    assert thr["max-throughput"] >= max(thr.values()) * (1 - 1e-6)
+
+
+def test_no_jamming_design_ignores_the_jammers_but_is_evaluated_with_them(small, small_solutions):
+    sol = small_solutions["max-ee-no-jamming"]
+    assert sol.scenario == small
+    other = ueejam.solve(small.replace(jammers=((400.0, 900.0),)), "max-ee-no-jamming")
+    np.testing.assert_allclose(other.q, sol.q, atol=1e-9)  # same design: the jammers play no part
+    assert other.metrics.energy_j == pytest.approx(sol.metrics.energy_j, rel=1e-12)
+    assert other.metrics.sum_throughput_kbit != pytest.approx(sol.metrics.sum_throughput_kbit, rel=1e-3)
+
+
+@pytest.mark.parametrize("strategy", ["algorithm1", "merged", "fast"])
+def test_every_sca_step_keeps_or_raises_the_ee(small, strategy):
+    sol = ueejam.solve(small, "max-ee", strategy=strategy, start="straight", guarantee=False)
+    fine = [it for it in sol.history if it.dt == small.dt]
+    values = [it.true_objective for it in fine]
+    assert all(b >= a * (1 - 1e-7) for a, b in zip(values, values[1:])), values
+    for it in sol.history:
+        assert it.objective <= it.true_objective * (1 + 1e-7)  # (31) is a lower bound of the true EE
+
+
+def test_algorithm1_runs_dinkelbach_to_eta(small):
+    sol = ueejam.solve(small, "max-ee", strategy="algorithm1", start="straight", guarantee=False)
+    assert sol.converged
+    for it in sol.history:
+        assert abs(it.F[-1]) <= 10.0  # |F(lambda)| <= eta at the end of every inner loop
+        assert list(it.lam) == sorted(it.lam)  # Dinkelbach's lambda never decreases
+        assert it.inner_iterations == len(it.F) >= 1
+    merged = ueejam.solve(small, "max-ee", strategy="merged", start="straight", guarantee=False)
+    assert all(it.inner_iterations == 1 for it in merged.history)
+    assert merged.metrics.energy_efficiency == pytest.approx(sol.metrics.energy_efficiency, rel=0.02)
+
+
+def test_guarantee_beats_a_poor_start(small_two_jammers):
+    s = small_two_jammers
+    bench = [ueejam.solve(s, alg) for alg in ("max-throughput", "max-ee-no-jamming")]
+    sol = ueejam.solve(s, "max-ee", start="straight", max_outer=1, benchmarks=bench)
+    assert sol.metrics.energy_efficiency >= max(b.metrics.energy_efficiency for b in bench)
+    labels = [c[0] for c in sol.candidates]
+    assert any("solution" in lab for lab in labels), labels  # it ran from a benchmark trajectory
+    unguarded = ueejam.solve(s, "max-ee", start="straight", max_outer=1, guarantee=False)
+    assert unguarded.metrics.energy_efficiency < sol.metrics.energy_efficiency
+    assert not unguarded.converged  # stopped by max_outer, and says so
+
+
+def test_starting_points():
+    s = ueejam.paper_case(1)
+    line = ueejam.straight_line(s)
+    np.testing.assert_allclose(np.linalg.norm(line.v, axis=1), 1000 / 150)
+    loop = ueejam.over_source(s)
+    assert ueejam.evaluate(s, loop.q, loop.v, loop.a).max_residual < 1e-6
+    assert np.min(np.linalg.norm(loop.q - np.array(s.source), axis=1)) < 400  # it does go to the source
+    long = ueejam.paper_case(2, T=500.0)
+    with pytest.raises(ValueError, match=r"straight line is infeasible: its speed .* = 2 m/s is below v_min = 3 m/s"):
+        ueejam.straight_line(long)
+    start = ueejam.default_start(long)
+    assert start.label == "over the source"
+    assert ueejam.evaluate(long, start.q, start.v, start.a).max_residual < 1e-6
+
+
+def test_fixed_boundary_velocities_and_mass():
+    s = ueejam.Scenario(T=40.0, dt=1.0, mass=10.0, v_start=(25.0, 0.0), v_end=(25.0, 0.0))
+    sol = ueejam.solve(s, "max-ee", guarantee=False)
+    np.testing.assert_allclose(sol.v[0], (25.0, 0.0), atol=1e-5)
+    np.testing.assert_allclose(sol.v[-1], (25.0, 0.0), atol=1e-5)
+    assert sol.metrics.delta_k_j == pytest.approx(0.0, abs=1e-3)
+    with pytest.raises(ValueError, match=r"mass = 10 kg with free boundary velocities lets Delta_K cancel"):
+        ueejam.solve(s.replace(v_start=None, v_end=None), "max-ee")
+    free = ueejam.solve(s.replace(v_start=None, v_end=None, mass=0.5), "max-ee", guarantee=False)
+    # free boundary speeds with a mass: the optimiser starts fast and ends slow (note 3)
+    assert free.metrics.delta_k_j < -500.0
+    assert np.linalg.norm(free.v[0]) > np.linalg.norm(free.v[-1]) + 20
+
+
+def test_unknown_algorithm_strategy_start_and_bad_options(small):
+    with pytest.raises(ValueError, match=r"unknown algorithm 'max-energy'; choose one of max-ee, max-throughput"):
+        ueejam.solve(small, "max-energy")
+    with pytest.raises(ValueError, match=r"unknown strategy 'quick'"):
+        ueejam.solve(small, strategy="quick")
+    with pytest.raises(ValueError, match=r"start must be one of .*; got 'circle'"):
+        ueejam.solve(small, "max-throughput", start="circle")
+    with pytest.raises(ValueError, match=r"mu must be a finite number > 0, got 0"):
+        ueejam.solve(small, mu=0)
+    with pytest.raises(ValueError, match=r"max_outer must be an integer >= 1, got 0"):
+        ueejam.solve(small, max_outer=0)
+    bad = ueejam.Trajectory(np.zeros((40, 2)), np.ones((40, 2)) * 10, np.zeros((40, 2)), "zeros")
+    with pytest.raises(ValueError, match=r"the start zeros is not feasible: constraint eq4 is violated by 5.00e-01"):
+        ueejam.solve(small, "max-throughput", start=bad)
+
+
+def test_warm_start_from_a_solution(small, small_solutions):
+    prev = small_solutions["max-ee"]
+    again = ueejam.solve(small, "max-ee", start=prev, guarantee=False)
+    assert again.metrics.energy_efficiency >= prev.metrics.energy_efficiency * (1 - 1e-9)
+    assert again.solves <= 3

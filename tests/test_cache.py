@@ -1,0 +1,68 @@
+"""The on-disk result cache: hits, code-versioned keys, damaged entries, shared no-jamming designs."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import ueejam
+from ueejam import cache as cache_mod
+from ueejam.cache import ResultCache
+
+
+def _entry_files(directory):
+    return sorted(p for p in directory.rglob("output.pkl"))
+
+
+def test_second_call_loads_the_same_solution(tmp_path, small):
+    c = ResultCache(tmp_path)
+    assert not c.is_cached(small, "max-throughput")
+    first = c.solve(small, "max-throughput")
+    assert c.is_cached(small, "max-throughput")
+    again = c.solve(small, "max-throughput")
+    np.testing.assert_array_equal(first.q, again.q)
+    assert again.metrics.energy_efficiency == first.metrics.energy_efficiency
+    assert not c.is_cached(small, "max-throughput", mu=1e-4)  # options are part of the key
+
+
+def test_a_code_change_is_a_new_key(tmp_path, small, monkeypatch):
+    c = ResultCache(tmp_path)
+    c.solve(small, "max-throughput")
+    monkeypatch.setattr(cache_mod, "_CODE_VERSION", "edited-code")
+    assert not c.is_cached(small, "max-throughput")
+    c.solve(small, "max-throughput")
+    assert len(_entry_files(tmp_path)) == 2
+
+
+def test_a_damaged_entry_is_recomputed(tmp_path, small):
+    c = ResultCache(tmp_path)
+    first = c.solve(small, "max-throughput")
+    (entry,) = _entry_files(tmp_path)
+    entry.write_bytes(b"\x80\x04 not a pickle")
+    again = c.solve(small, "max-throughput")
+    np.testing.assert_allclose(again.q, first.q)
+    assert entry.stat().st_size > 100  # rewritten with the recomputed result
+
+
+def test_no_jamming_runs_share_one_design(tmp_path):
+    c = ResultCache(tmp_path)
+    s2 = ueejam.Scenario(T=40.0, dt=1.0, jammers=((0.0, 0.0),))
+    s3 = s2.replace(jammers=((0.0, 0.0), (500.0, 500.0)))
+    a = c.solve(s2, "max-ee-no-jamming")
+    assert c.is_cached(s3, "max-ee-no-jamming")
+    b = c.solve(s3, "max-ee-no-jamming")
+    assert b.scenario == s3 and a.scenario == s2
+    assert b.metrics.energy_j == a.metrics.energy_j
+    assert b.metrics.sum_throughput_kbit < a.metrics.sum_throughput_kbit  # evaluated with its own jammers
+
+
+def test_max_ee_reads_its_benchmarks_from_the_cache(tmp_path, small):
+    c = ResultCache(tmp_path)
+    c.solve(small, "max-ee", strategy="merged")
+    assert c.is_cached(small, "max-throughput", strategy="merged")
+    assert c.is_cached(small, "max-ee-no-jamming", strategy="merged")
+
+
+def test_callbacks_cannot_be_cached(tmp_path, small):
+    with pytest.raises(ValueError, match=r"callback cannot be used with the result cache"):
+        ResultCache(tmp_path).solve(small, "max-ee", callback=print)

@@ -1,0 +1,66 @@
+"""The command line: table1 at full fidelity, solve from a scenario file, clear errors."""
+
+from __future__ import annotations
+
+import csv
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import ueejam
+
+
+def run(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "ueejam", *args], capture_output=True, text=True, cwd=cwd)
+
+
+def test_table1_reproduces_the_paper(tmp_path, shared_cache):
+    out = tmp_path / "t1"
+    res = run("table1", "--out", str(out), "--cache", shared_cache)
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert "All checks hold" in res.stdout
+    assert "max-ee-no-jamming     2 |       31.3" in res.stdout  # the paper's numbers are printed beside ours
+    rows = list(csv.DictReader(open(out / "table1.csv")))
+    assert len(rows) == 12 and {r["algorithm"] for r in rows} == set(ueejam.ALGORITHMS)
+    data = json.loads((out / "table1.json").read_text())
+    assert [(r["algorithm"], r["case"]) for r in data] == [(r["algorithm"], int(r["case"])) for r in rows]
+    for r in data:
+        assert abs(r["reldiff_sum_throughput_kbit"]) <= 0.10
+        assert abs(r["reldiff_energy_j"]) <= 0.20
+        assert abs(r["reldiff_average_speed_m_s"]) <= 0.15
+        traj = np.load(out / "trajectories" / f"{r['algorithm']}-case{r['case']}.npz")
+        N = 300 if r["case"] == 1 else 400
+        assert traj["q"].shape == traj["v"].shape == traj["a"].shape == (N, 2)
+        s = ueejam.paper_case(r["case"])
+        m = ueejam.evaluate(s, traj["q"], traj["v"], traj["a"])
+        assert m.energy_efficiency == pytest.approx(r["ours_energy_efficiency_kbit_per_j"], rel=1e-12)
+
+
+def test_solve_a_scenario_file(tmp_path):
+    scen = tmp_path / "short.toml"
+    res = run("scenario", "1")
+    assert res.returncode == 0
+    scen.write_text(res.stdout.replace("T = 150.0", "T = 40.0").replace("dt = 0.5", "dt = 1.0"))
+    out = tmp_path / "traj.npz"
+    res = run("solve", str(scen), "--algorithm", "max-ee", "--out", str(out), "--no-cache")
+    assert res.returncode == 0, res.stderr
+    assert "EE (Table I's kbit/J)" in res.stdout and "energy (J)" in res.stdout
+    traj = np.load(out)
+    s = ueejam.Scenario.from_file(scen)
+    m = ueejam.evaluate(s, traj["q"], traj["v"], traj["a"])
+    assert f"{m.energy_efficiency:.6g}" in res.stdout
+    assert m.max_residual < 1e-6
+
+
+def test_cli_errors_are_clear(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("T = 2.0\n")
+    res = run("solve", str(bad), "--no-cache")
+    assert res.returncode == 2 and "error: T is too short" in res.stderr
+    res = run("solve", str(tmp_path / "missing.toml"), "--no-cache")
+    assert res.returncode == 2 and "No such file" in res.stderr
+    res = run("table1", "--jobs", "0")
+    assert res.returncode == 2 and "must be an integer >= 1" in res.stderr

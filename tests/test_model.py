@@ -1,0 +1,91 @@
+"""The physical model and the metrics, against hand computations."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import minimize_scalar
+
+import ueejam
+from ueejam import model
+
+
+def test_propulsion_power_has_its_minimum_of_100_w_at_30_m_s():
+    s = ueejam.Scenario()
+    power = lambda V: model.propulsion_power(s, np.array([[V, 0.0]]), np.zeros((1, 2)))[0]  # noqa: E731
+    res = minimize_scalar(power, bounds=(3.0, 100.0), method="bounded", options={"xatol": 1e-8})
+    assert res.x == pytest.approx(30.0, abs=0.01)
+    assert res.fun == pytest.approx(100.0, abs=0.01)
+    # c1 V^3 + c2 / V at 30 m/s: 25.0 + 75.0
+    assert power(30.0) == pytest.approx(9.26e-4 * 27000 + 2250 / 30, rel=1e-12)
+
+
+def test_acceleration_raises_the_power_by_its_squared_ratio_to_g():
+    s = ueejam.Scenario()
+    v, a = np.array([[10.0, 0.0]]), np.array([[0.0, 4.9]])
+    assert model.propulsion_power(s, v, a)[0] == pytest.approx(9.26e-4 * 1000 + 225.0 * (1 + 0.25), rel=1e-12)
+
+
+def test_evaluate_matches_a_hand_computation():
+    # Two 1 s slots: start (-10, 0) -> (0, 0) -> (10, 0) = end at 10 m/s, source (0, 50),
+    # jammer (0, -30), H = 100 m, 0.1 W each, beta0 = -60 dB, sigma^2 = -119 dBm.
+    s = ueejam.Scenario(T=2.0, dt=1.0, source=(0.0, 50.0), start=(-10.0, 0.0), end=(10.0, 0.0),
+                        jammers=((0.0, -30.0),))
+    q = np.array([[0.0, 0.0], [10.0, 0.0]])
+    v = np.array([[10.0, 0.0], [10.0, 0.0]])
+    a = np.zeros((2, 2))
+    m = ueejam.evaluate(s, q, v, a)
+    sigma2 = 10 ** (-11.9) * 1e-3
+    d_s = np.array([50**2 + 100**2, 10**2 + 50**2 + 100**2])
+    d_j = np.array([30**2 + 100**2, 10**2 + 30**2 + 100**2])
+    sinr = (0.1e-6 / d_s) / (0.1e-6 / d_j + sigma2)
+    R = 1e5 * np.log2(1 + sinr)
+    E = 2 * (9.26e-4 * 1000 + 2250 / 10)
+    np.testing.assert_allclose(m.rate_bps, R, rtol=1e-12)
+    assert m.sum_throughput_kbit == pytest.approx(R.sum() / 1e3, rel=1e-12)
+    assert m.throughput_bits == pytest.approx(R.sum(), rel=1e-12)
+    assert m.energy_j == pytest.approx(E, rel=1e-12)
+    assert m.energy_efficiency == pytest.approx(R.sum() / 1e3 / E, rel=1e-12)
+    assert m.ee_kbit_per_j == pytest.approx(R.sum() / 1e3 / E, rel=1e-12)  # dt = 1 s
+    assert m.average_speed == pytest.approx(10.0)
+    assert m.max_residual == pytest.approx(0.0, abs=1e-15)
+
+
+def test_table1_convention_is_physical_ee_over_dt(small_solutions):
+    m = small_solutions["max-ee"].metrics
+    assert m.energy_efficiency == pytest.approx(m.ee_kbit_per_j / 1.0)
+    s = ueejam.paper_case(1)
+    traj = ueejam.straight_line(s)
+    m = ueejam.evaluate(s, traj.q, traj.v, traj.a)
+    assert m.energy_efficiency == pytest.approx(m.ee_kbit_per_j / s.dt, rel=1e-12)
+
+
+def test_delta_k_uses_the_first_and_last_velocity():
+    s = ueejam.Scenario(T=2.0, dt=1.0, start=(-10.0, 0.0), end=(10.0, 0.0), mass=10.0)
+    v = np.array([[4.0, 0.0], [16.0, 0.0]])
+    assert model.delta_k(s, v) == pytest.approx(0.5 * 10 * (256 - 16))
+
+
+def test_residuals_see_each_violated_constraint():
+    s = ueejam.Scenario(T=40.0, dt=1.0)
+    t = ueejam.straight_line(s)
+    assert max(model.residuals(s, t.q, t.v, t.a).values()) < 1e-15
+    q = t.q.copy()
+    q[-1] += [0.0, 1.0]
+    r = model.residuals(s, q, t.v, t.a)
+    assert r["eq4"] == pytest.approx(1.0 / model.length_scale(s)) and r["eq1"] > 0
+    slow = model.residuals(s, t.q, t.v * 0.1, t.a)
+    assert slow["eq7"] == pytest.approx((3.0 - 2.5) / 3.0)
+
+
+def test_evaluate_rejects_bad_arrays():
+    s = ueejam.Scenario(T=40.0, dt=1.0)
+    t = ueejam.straight_line(s)
+    with pytest.raises(ValueError, match=r"q must have shape \(N, 2\) = \(40, 2\), got \(39, 2\)"):
+        ueejam.evaluate(s, t.q[:-1], t.v, t.a)
+    with pytest.raises(ValueError, match=r"v must be nonzero in every slot"):
+        ueejam.evaluate(s, t.q, np.zeros_like(t.v), t.a)
+    with pytest.raises(ValueError, match=r"a must be finite"):
+        ueejam.evaluate(s, t.q, t.v, t.a * math.nan)

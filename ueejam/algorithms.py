@@ -1,0 +1,386 @@
+"""Algorithm 1 (SCA with Dinkelbach's method) and the two benchmarks of Section IV.
+
+:func:`solve` is the entry point::
+
+    sol = ueejam.solve(ueejam.paper_case(1), "max-ee")
+    sol.metrics.energy_efficiency
+
+Algorithms
+----------
+``"max-ee"``
+    Algorithm 1: an outer SCA loop around the expansion point, until the relative
+    change of the objective of (31) is below mu; an inner Dinkelbach loop on (32) until
+    |F(lambda)| <= eta.
+``"max-throughput"``
+    The same SCA with the denominator of (31) dropped (one solve per outer iteration).
+``"max-ee-no-jamming"``
+    Algorithm 1 on the scenario without its jammers; the result is evaluated with them.
+
+Strategies
+----------
+``"algorithm1"``
+    The paper's nested loops at the scenario's slot length.
+``"merged"``
+    One convex solve per SCA iteration: lambda is set to the EE of the current point
+    and updated after every solve (Dinkelbach's update merged into the SCA loop).
+    Each step still cannot decrease the EE (see :func:`_sca`).
+``"fast"`` (default)
+    ``"merged"`` with coarse-to-fine continuation: converge with ``coarse_dt`` slots,
+    map the result to the scenario's slots (:func:`refine_start`), and converge there.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import model
+from .initial import Trajectory, check_feasible, default_start, over_source, straight_line, track
+from .model import Metrics
+from .scenario import Scenario
+from .subproblem import ExpansionPoint, build
+
+ALGORITHMS = ("max-ee", "max-throughput", "max-ee-no-jamming")
+STRATEGIES = ("algorithm1", "merged", "fast")
+NAMED_STARTS = ("auto", "straight", "over-source", "default")
+
+
+@dataclass(frozen=True)
+class Iteration:
+    """One outer (SCA) iteration.
+
+    Attributes
+    ----------
+    index : int
+        1-based outer iteration number within its stage.
+    dt : float
+        Slot length of this iteration (coarse-to-fine runs have two stages).
+    objective : float
+        The objective of (31) at the new point: sum R~^l / E~ (Table I's kbit/J) for the
+        EE algorithms, sum R~^l (kbit/s) for Max Throughput. A lower bound of ``true_objective``.
+    true_objective : float
+        The same quantity from the exact model at the new point (design scenario).
+    lam : tuple of float
+        Dinkelbach's lambda at each inner solve (empty for Max Throughput).
+    F : tuple of float
+        F(lambda) = max of (32) at each inner solve (empty for Max Throughput).
+    solver_time, wall_time : float
+        Seconds inside Clarabel, and in all (cvxpy's compilation included).
+    """
+
+    index: int
+    dt: float
+    objective: float
+    true_objective: float
+    lam: tuple[float, ...]
+    F: tuple[float, ...]
+    solver_time: float
+    wall_time: float
+
+    @property
+    def inner_iterations(self) -> int:
+        """Number of convex solves in this outer iteration."""
+        return max(1, len(self.F))
+
+
+@dataclass(frozen=True, eq=False)
+class Solution:
+    """The result of :func:`solve`.
+
+    Attributes
+    ----------
+    scenario : Scenario
+        The scenario solved (for "max-ee-no-jamming", the one with the jammers; the
+        design used ``scenario.without_jammers()``).
+    algorithm : str
+    q, v, a : ndarray, shape (N, 2)
+        The trajectory (m, m/s, m/s^2).
+    metrics : Metrics
+        Evaluated under the scenario's jammers.
+    history : tuple of Iteration
+        The outer iterations of the run that produced the trajectory.
+    converged : bool
+        True when the outer loop stopped by the mu criterion (and every inner loop by eta).
+    start : str
+        Which starting point produced the trajectory.
+    options : dict
+        The options of the run (strategy, mu, eta, ...).
+    candidates : tuple of (str, float)
+        For multi-start runs, each start's label and the EE (or throughput) it reached.
+    wall_time : float
+        Seconds for the whole call.
+    """
+
+    scenario: Scenario
+    algorithm: str
+    q: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    metrics: Metrics
+    history: tuple[Iteration, ...]
+    converged: bool
+    start: str = ""
+    options: dict = field(default_factory=dict)
+    candidates: tuple[tuple[str, float], ...] = ()
+    wall_time: float = 0.0
+
+    @property
+    def trajectory(self) -> Trajectory:
+        return Trajectory(self.q, self.v, self.a, label=f"{self.algorithm} solution")
+
+    @property
+    def solves(self) -> int:
+        """Convex subproblem solves of the run that produced the trajectory."""
+        return sum(it.inner_iterations for it in self.history)
+
+    @property
+    def solver_time(self) -> float:
+        """Seconds inside the convex solver for the run that produced the trajectory."""
+        return sum(it.solver_time for it in self.history)
+
+
+@dataclass(frozen=True)
+class _Run:
+    traj: Trajectory
+    history: tuple[Iteration, ...]
+    converged: bool
+
+
+def _objective_of(design: Scenario, kind: str, traj: Trajectory) -> float:
+    m = model.evaluate(design, traj.q, traj.v, traj.a)
+    return m.energy_efficiency if kind == "ee" else m.sum_throughput_kbit
+
+
+def _sca(design: Scenario, kind: str, start: Trajectory, *, nested: bool, mu: float, eta: float,
+         max_outer: int, max_inner: int, rebuild_each_solve: bool = False,
+         solver_options: dict | None = None, callback: Callable[[Iteration, Trajectory], None] | None = None) -> _Run:
+    """SCA from a feasible ``start`` on ``design`` ("ee" objective or "throughput").
+
+    Each outer iteration builds (32) at the current point, where every bound is tight,
+    so the objective of (31) there is the true EE. With ``nested`` it runs Dinkelbach's
+    loop: lambda = that EE, solve, lambda = sum R~^l / E~ of the solution, until
+    |F(lambda)| <= eta (Algorithm 1). Without, it solves once and moves on. Either way
+    the current point is feasible for (32) with F = 0, so each solution has F >= 0: its
+    bound ratio, and so its true EE, is at least the current EE. The loop stops when
+    the objective changes by at most ``mu`` (relative), or after ``max_outer`` iterations.
+    """
+    opts = solver_options or {}
+    traj = start
+    current = _objective_of(design, kind, traj)
+    history: list[Iteration] = []
+    converged = False
+    for k in range(1, max_outer + 1):
+        t0 = time.perf_counter()
+        point = ExpansionPoint.at(design, traj.q, traj.v)
+        sp = build(design, point, kind)
+        lams, Fs, solver_time = [], [], 0.0
+        inner_ok = True
+        if kind == "ee":
+            lam = current  # lambda^k = sum R~^l / E~ at the expansion point (Algorithm 1, step 3)
+            for j in range(max_inner if nested else 1):
+                if rebuild_each_solve and j:
+                    sp = build(design, point, kind)
+                sol = sp.solve(lam, **opts)  # step 5: Theta^k from (32)
+                solver_time += sol.solve_time
+                lams.append(lam)
+                Fs.append(sol.objective)
+                if not nested or abs(sol.objective) <= eta:  # step 7: |F(lambda)| <= eta
+                    break
+                lam = sol.numerator / sol.denominator  # step 6
+            else:
+                inner_ok = False
+            objective = sol.numerator / sol.denominator
+        else:
+            sol = sp.solve(**opts)
+            solver_time += sol.solve_time
+            objective = sol.numerator
+        traj = Trajectory(sol.q, sol.v, sol.a)
+        new = _objective_of(design, kind, traj)
+        history.append(Iteration(index=k, dt=design.dt, objective=objective, true_objective=new, lam=tuple(lams),
+                                 F=tuple(Fs), solver_time=solver_time, wall_time=time.perf_counter() - t0))
+        if callback is not None:
+            callback(history[-1], traj)
+        done = abs(new - current) <= mu * abs(current)  # step 9: relative change below mu
+        current = new
+        if done:
+            converged = inner_ok
+            break
+    return _Run(traj, tuple(history), converged)
+
+
+def refine_start(coarse: Scenario, traj: Trajectory, fine: Scenario) -> Trajectory:
+    """Map a trajectory of the coarse slots onto the fine slots of ``fine`` (feasibly).
+
+    The positions are interpolated linearly in time at the fine slot ends, then made
+    exactly feasible for the fine kinematics by :func:`track`.
+    """
+    t_coarse = np.concatenate([[0.0], coarse.dt * np.arange(1, coarse.N + 1)])
+    t_fine = fine.dt * np.arange(1, fine.N + 1)
+    q = np.vstack([np.array(coarse.start), traj.q])
+    q_ref = np.column_stack([np.interp(t_fine, t_coarse, q[:, j]) for j in range(2)])
+    return track(fine, q_ref, label=f"refined from dt = {coarse.dt:g} s")
+
+
+_NAMED_STARTS = {"straight": straight_line, "over-source": over_source, "default": default_start}
+
+
+def _start_spec(scenario: Scenario, spec):
+    """A Trajectory of the scenario's slots, or a function that builds a start for any slot length."""
+    if isinstance(spec, Solution):
+        label = f"{spec.algorithm} solution"
+        return check_feasible(scenario, Trajectory(spec.q, spec.v, spec.a, label), f"the start {label}")
+    if isinstance(spec, Trajectory):
+        return check_feasible(scenario, spec, f"the start {spec.label or 'trajectory'}")
+    if isinstance(spec, str) and spec in _NAMED_STARTS:
+        return _NAMED_STARTS[spec]
+    raise ValueError(f"start must be one of {NAMED_STARTS}, a Trajectory, a Solution, or a list of these; got {spec!r}")
+
+
+def solve(scenario: Scenario, algorithm: str = "max-ee", *, start="auto", strategy: str = "fast",
+          mu: float = 1e-3, eta: float = 10.0, max_outer: int = 200, max_inner: int = 50,
+          coarse_dt: float = 2.0, guarantee: bool = True, benchmarks: Sequence[Solution] | None = None,
+          solver_options: dict | None = None, rebuild_each_solve: bool = False,
+          callback: Callable[[Iteration, Trajectory], None] | None = None) -> Solution:
+    """Design the UAV trajectory with one of the paper's three algorithms.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    algorithm : {"max-ee", "max-throughput", "max-ee-no-jamming"}
+    start : str, Trajectory, Solution, or a list of them
+        Starting point(s): "straight" (the constant-velocity line), "over-source"
+        (see :func:`ueejam.over_source`), "default" (straight where feasible, else over the
+        source), a feasible trajectory, or "auto". Several starts each run SCA and the
+        best result is returned; a given trajectory is itself a candidate.
+
+        "auto" runs SCA from both named starts (those that exist) and keeps the better;
+        for "max-throughput" it uses only the first that exists of over-source and
+        straight, since the throughput they reach differs by less than 0.1%. Table I
+        uses "straight", the initial point of the paper's reference (note 5).
+    strategy : {"fast", "merged", "algorithm1"}
+        See the module docstring. "algorithm1" is the paper's nested loops.
+    mu, eta : float
+        Outer (relative change of the objective of (31)) and inner (|F(lambda)| in kbit)
+        thresholds; the paper's 1e-3 and 10.
+    max_outer, max_inner : int
+        Iteration caps; hitting one leaves ``converged`` False.
+    coarse_dt : float
+        Slot length of the first stage of "fast" for the EE algorithms (skipped when it
+        is not coarser than ``scenario.dt`` or T is not a whole number of coarse slots).
+    guarantee : bool
+        For "max-ee" only: never return a trajectory worse than the benchmarks. The two
+        benchmark solutions (solved with the same options, or given in ``benchmarks``)
+        are feasible points of the Max-EE problem (note 5). If the better of them under
+        jamming has a higher EE than the SCA results, SCA runs from it too; no SCA step
+        lowers the EE of its starting point, and the starting trajectory stays a
+        candidate, so the returned EE is never below that of either benchmark.
+    benchmarks : sequence of Solution, optional
+        Already solved benchmark runs of this scenario, for the guarantee.
+    solver_options : dict, optional
+        Extra Clarabel settings.
+    rebuild_each_solve : bool
+        Build the cvxpy problem again for every inner solve (for benchmarking only).
+    callback : callable, optional
+        Called as ``callback(iteration, trajectory)`` after every outer iteration.
+
+    Raises
+    ------
+    ValueError
+        For an unknown algorithm, strategy or start, bad thresholds, or a start that
+        does not exist for this scenario.
+    SolverError
+        If a convex solve does not end "optimal".
+    """
+    t0 = time.perf_counter()
+    if algorithm not in ALGORITHMS:
+        raise ValueError(f"unknown algorithm {algorithm!r}; choose one of {', '.join(ALGORITHMS)}")
+    if strategy not in STRATEGIES:
+        raise ValueError(f"unknown strategy {strategy!r}; choose one of {', '.join(STRATEGIES)}")
+    for name, value in (("mu", mu), ("eta", eta), ("coarse_dt", coarse_dt)):
+        if isinstance(value, bool) or not (isinstance(value, (int, float)) and np.isfinite(value) and value > 0):
+            raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
+    for name, value in (("max_outer", max_outer), ("max_inner", max_inner)):
+        if isinstance(value, bool) or not (isinstance(value, int) and value >= 1):
+            raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
+    options = dict(strategy=strategy, mu=mu, eta=eta, max_outer=max_outer, max_inner=max_inner,
+                   coarse_dt=coarse_dt, solver_options=solver_options, rebuild_each_solve=rebuild_each_solve)
+    if not isinstance(guarantee, bool):
+        raise ValueError(f"guarantee must be True or False, got {guarantee!r}")
+
+    kind = "throughput" if algorithm == "max-throughput" else "ee"
+    design = scenario.without_jammers() if algorithm == "max-ee-no-jamming" else scenario
+    if kind == "ee" and model.energy_lower_bound(design) <= 0:
+        raise ValueError(
+            f"mass = {scenario.mass:g} kg with free boundary velocities lets Delta_K cancel the propulsion "
+            f"energy (E_UAV can fall to {model.energy_lower_bound(design):.3g} J <= 0), so the EE is unbounded: "
+            "fix v_start and v_end, or lower the mass"
+        )
+    sca = dict(nested=strategy == "algorithm1", mu=mu, eta=eta, max_outer=max_outer, max_inner=max_inner,
+               rebuild_each_solve=rebuild_each_solve, solver_options=solver_options, callback=callback)
+    coarse_n = scenario.T / coarse_dt
+    # Max Throughput hovers at v_min in circles a few metres across, which coarse slots
+    # cannot represent (its 2 s slots reverse direction from one slot to the next), so
+    # only the EE designs, which turn on circles of 100 m and more, take the coarse stage.
+    two_stage = (strategy == "fast" and kind == "ee" and coarse_dt > scenario.dt and round(coarse_n) >= 2
+                 and abs(coarse_n - round(coarse_n)) < 1e-9)
+    runs: list[tuple[str, _Run]] = []
+
+    def run_from(spec) -> None:
+        if isinstance(spec, Trajectory):
+            runs.append((spec.label, _Run(spec, (), True)))  # a given start is itself a candidate
+            run = _sca(design, kind, spec, **sca)
+            runs.append((spec.label, run))
+        elif two_stage:
+            coarse = design.replace(dt=coarse_dt)
+            c_start = spec(coarse)
+            c_run = _sca(coarse, kind, c_start, **sca)
+            run = _sca(design, kind, refine_start(coarse, c_run.traj, design), **sca)
+            runs.append((c_start.label, _Run(run.traj, c_run.history + run.history, run.converged)))
+        else:
+            traj = spec(design)
+            runs.append((traj.label, _sca(design, kind, traj, **sca)))
+
+    if isinstance(start, str) and start == "auto":
+        builders = [over_source, straight_line] if kind == "throughput" else [straight_line, over_source]
+        reasons = []
+        for make in builders:
+            try:
+                make(scenario)  # raises ValueError, with the reason, where this start does not exist
+            except ValueError as exc:
+                reasons.append(str(exc))
+                continue
+            run_from(make)
+            if kind == "throughput":
+                break
+        if not runs:
+            raise ValueError("no starting point exists for this scenario: " + "; ".join(reasons))
+    else:
+        specs = list(start) if isinstance(start, (list, tuple)) else [start]
+        if not specs:
+            raise ValueError("start must name at least one starting point")
+        for spec in [_start_spec(scenario, spec) for spec in specs]:
+            run_from(spec)
+    if algorithm == "max-ee" and guarantee:
+        if benchmarks is None:
+            bench_start = start if isinstance(start, str) else "auto"
+            benchmarks = [solve(scenario, alg, start=bench_start, **options)
+                          for alg in ("max-throughput", "max-ee-no-jamming")]
+        for b in benchmarks:
+            if b.algorithm not in ("max-throughput", "max-ee-no-jamming") or b.scenario != scenario:
+                raise ValueError("benchmarks must be max-throughput and max-ee-no-jamming solutions of this scenario")
+        best_bench = max(benchmarks, key=lambda b: b.metrics.energy_efficiency)
+        if best_bench.metrics.energy_efficiency > max(_objective_of(design, kind, r.traj) for _, r in runs):
+            run_from(_start_spec(scenario, best_bench))
+
+    scored = [(label, run, _objective_of(design, kind, run.traj)) for label, run in runs]
+    label, best, _ = max(scored, key=lambda x: x[2])
+    candidates = tuple((lab if run.history else f"{lab} (unchanged)", val) for lab, run, val in scored)
+    return Solution(
+        scenario=scenario, algorithm=algorithm, q=best.traj.q, v=best.traj.v, a=best.traj.a,
+        metrics=model.evaluate(scenario, best.traj.q, best.traj.v, best.traj.a),
+        history=best.history, converged=best.converged, start=label, options=options,
+        candidates=candidates, wall_time=time.perf_counter() - t0,
+    )

@@ -1,0 +1,129 @@
+"""Command line: ``python -m ueejam {table1,solve,scenario,bench}``."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .algorithms import ALGORITHMS, STRATEGIES, solve
+from .cache import ResultCache, default_directory
+from .scenario import Scenario, paper_case
+
+
+def _positive_int(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 1, got {text}")
+    return value
+
+
+def _cache(args) -> ResultCache | None:
+    return None if args.no_cache else ResultCache(args.cache or default_directory())
+
+
+def _add_cache_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--cache", metavar="DIR", help=f"result cache directory (default {default_directory()})")
+    p.add_argument("--no-cache", action="store_true", help="do not read or keep cached results")
+
+
+def cmd_table1(args) -> int:
+    from .table1 import check_table1, format_table1, run_table1, table1_rows, write_table1
+
+    t0 = time.perf_counter()
+    solutions = run_table1(jobs=args.jobs, cache=_cache(args), strategy=args.strategy)
+    wall = time.perf_counter() - t0
+    rows = table1_rows(solutions)
+    print(format_table1(rows))
+    print(f"\n{len(rows)} runs in {wall:.1f} s wall with {args.jobs or 'all'} job(s); convex solves per run: "
+          + ", ".join(f"{r['algorithm']} {r['case']}: {r['solves']}" for r in rows))
+    for path in write_table1(args.out, rows, solutions)[:2]:
+        print(f"wrote {path}")
+    print(f"wrote {Path(args.out) / 'trajectories'}/<algorithm>-case<k>.npz")
+    failures = check_table1(rows)
+    if failures:
+        print("\nChecks that fail:\n  " + "\n  ".join(failures))
+        return 1
+    print("\nAll checks hold: tolerances, Max-EE EE >= paper, EE order in every case, "
+          "equal no-jamming energy in cases 2-4, eqs. (1)-(7) to 1e-6.")
+    return 0
+
+
+def cmd_solve(args) -> int:
+    scenario = Scenario.from_file(args.scenario)
+    options = dict(strategy=args.strategy, start=args.start)
+    cache = _cache(args)
+    t0 = time.perf_counter()
+    sol = cache.solve(scenario, args.algorithm, **options) if cache else solve(scenario, args.algorithm, **options)
+    wall = time.perf_counter() - t0
+    print(f"{args.algorithm} on {args.scenario} (N = {scenario.N}, M = {scenario.M}): "
+          f"{sol.solves} convex solves, {wall:.1f} s, start: {sol.start}, converged: {sol.converged}")
+    labels = {"average_speed_m_s": "average speed (m/s)",
+              "sum_throughput_kbit": "sum throughput (kbit, Table I's sum of R[n])",
+              "throughput_bits": "throughput (bits, dt * sum R[n])", "energy_j": "energy (J)",
+              "energy_efficiency_kbit_per_j": "EE (Table I's kbit/J)",
+              "ee_physical_kbit_per_j": "EE (physical kbit/J)", "delta_k_j": "Delta_K (J)",
+              "max_residual": "largest violation of eqs. (1)-(7)"}
+    for key, value in sol.metrics.summary().items():
+        print(f"  {labels[key]:<46} {value:.6g}")
+    if args.out:
+        np.savez(args.out, q=sol.q, v=sol.v, a=sol.a)
+        print(f"wrote {args.out}")
+    return 0
+
+
+def cmd_scenario(args) -> int:
+    s = paper_case(args.case)
+    lines = [f"# Table I case {args.case} (Wu, Yang, Guan, Wu 2021, Section IV); units: SI"]
+    for key, value in s.to_dict().items():
+        if value is None:
+            continue
+        lines.append(f"{key} = {value!r}")
+    print("\n".join(lines))
+    return 0
+
+
+def cmd_bench(args) -> int:
+    from .bench import run_bench
+
+    return run_bench(jobs=args.jobs, large=not args.skip_large)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m ueejam", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("table1", help="reproduce Table I (12 runs at dt = 0.5 s)")
+    p.add_argument("--out", default="table1-out", metavar="DIR", help="output directory (default table1-out)")
+    p.add_argument("--jobs", type=_positive_int, default=None, help="parallel processes (default: all cores)")
+    p.add_argument("--strategy", choices=STRATEGIES, default="fast")
+    _add_cache_args(p)
+    p.set_defaults(func=cmd_table1)
+
+    p = sub.add_parser("solve", help="solve one scenario from a TOML or JSON file")
+    p.add_argument("scenario", help="scenario file (.toml or .json); see `python -m ueejam scenario`")
+    p.add_argument("--algorithm", choices=ALGORITHMS, default="max-ee")
+    p.add_argument("--strategy", choices=STRATEGIES, default="fast")
+    p.add_argument("--start", choices=("auto", "straight", "over-source", "default"), default="auto")
+    p.add_argument("--out", metavar="FILE.npz", help="write the trajectory (arrays q, v, a)")
+    _add_cache_args(p)
+    p.set_defaults(func=cmd_solve)
+
+    p = sub.add_parser("scenario", help="print a Table I case as a TOML scenario file")
+    p.add_argument("case", type=int, choices=(1, 2, 3, 4))
+    p.set_defaults(func=cmd_scenario)
+
+    p = sub.add_parser("bench", help="time Table I: our strategy against the straightforward one")
+    p.add_argument("--jobs", type=_positive_int, default=None, help="parallel processes for ours (default: all cores)")
+    p.add_argument("--skip-large", action="store_true", help="skip the N = 400, M = 3 per-run figures")
+    p.set_defaults(func=cmd_bench)
+
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except (ValueError, OSError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2

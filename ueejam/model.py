@@ -1,0 +1,212 @@
+"""The physical model of Section II and the metrics of Table I, as pure numpy functions.
+
+Trajectories are arrays: ``q``, ``v`` and ``a`` of shape (N, 2) hold the horizontal
+position (m), velocity (m/s) and acceleration (m/s^2) of slots n = 1..N (row n-1).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .scenario import Scenario
+
+
+def distance_sq(q: np.ndarray, points: np.ndarray, H: float) -> np.ndarray:
+    """Squared 3-D distance between the UAV at height H and ground points, shape (N, K)."""
+    q = np.asarray(q, dtype=float).reshape(-1, 2)
+    points = np.asarray(points, dtype=float).reshape(-1, 2)
+    diff = q[:, None, :] - points[None, :, :]
+    return np.sum(diff**2, axis=-1) + H**2
+
+
+def channel_gain(scenario: Scenario, q: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """g[n] = beta0 / ||q_u[n] - q||^2 from ground points to the UAV (Section II), shape (N, K)."""
+    return scenario.beta0 / distance_sq(q, points, scenario.H)
+
+
+def signal_power(scenario: Scenario, q: np.ndarray) -> np.ndarray:
+    """P_s g_su[n] received from the source (W), shape (N,)."""
+    return scenario.P_s * channel_gain(scenario, q, np.array(scenario.source))[:, 0]
+
+
+def interference_power(scenario: Scenario, q: np.ndarray) -> np.ndarray:
+    """sum_m P_m g_mu[n] + sigma^2, jamming plus noise (W), shape (N,)."""
+    q = np.asarray(q, dtype=float).reshape(-1, 2)
+    jam = channel_gain(scenario, q, scenario.jammer_array) @ scenario.jammer_powers if scenario.M else 0.0
+    return jam + scenario.noise_power
+
+
+def sinr(scenario: Scenario, q: np.ndarray) -> np.ndarray:
+    """Signal to interference-plus-noise ratio at the UAV, shape (N,)."""
+    return signal_power(scenario, q) / interference_power(scenario, q)
+
+
+def rate(scenario: Scenario, q: np.ndarray) -> np.ndarray:
+    """Achievable rate R_su[n] = B log2(1 + SINR[n]) in bit/s, eq. (12)."""
+    return scenario.bandwidth * np.log2(1 + sinr(scenario, q))
+
+
+def propulsion_power(scenario: Scenario, v: np.ndarray, a: np.ndarray) -> np.ndarray:
+    """Fixed-wing propulsion power per slot, c1||v||^3 + c2/||v|| (1 + ||a||^2/g^2), in W (eq. 15)."""
+    speed = np.linalg.norm(v, axis=1)
+    acc_sq = np.sum(np.asarray(a) ** 2, axis=1)
+    return scenario.c1 * speed**3 + scenario.c2 / speed * (1 + acc_sq / scenario.g**2)
+
+
+def delta_k(scenario: Scenario, v: np.ndarray) -> float:
+    """Change of kinetic energy Delta_K = J/2 (||v[N]||^2 - ||v[1]||^2) in J (eq. 15)."""
+    v = np.asarray(v, dtype=float)
+    return 0.5 * scenario.mass * float(v[-1] @ v[-1] - v[0] @ v[0])
+
+
+def energy(scenario: Scenario, v: np.ndarray, a: np.ndarray) -> float:
+    """Propulsion energy E_UAV = dt sum_n P[n] + Delta_K in J, eq. (15)."""
+    return scenario.dt * float(np.sum(propulsion_power(scenario, v, a))) + delta_k(scenario, v)
+
+
+def energy_lower_bound(scenario: Scenario) -> float:
+    """A lower bound of E_UAV over all trajectories: N dt min_V P(V) plus the least Delta_K (J).
+
+    Level flight at the speed of least power, V* = (c2 / (3 c1))^(1/4) clipped to
+    [v_min, v_max], and Delta_K at its least: the largest ||v[1]|| and the smallest
+    ||v[N]|| the boundary conditions allow. Where this is not positive, the energy can
+    vanish and "maximise bits per joule" has no answer (reproduction note 3).
+    """
+    s = scenario
+    V = min(max((s.c2 / (3 * s.c1)) ** 0.25, s.v_min), s.v_max)
+    p_min = s.c1 * V**3 + s.c2 / V
+    v1_sq = float(np.dot(s.v_start, s.v_start)) if s.v_start is not None else s.v_max**2
+    vN_sq = float(np.dot(s.v_end, s.v_end)) if s.v_end is not None else s.v_min**2
+    return s.T * p_min + 0.5 * s.mass * (vN_sq - v1_sq)
+
+
+def length_scale(scenario: Scenario) -> float:
+    """The metre scale that position residuals are relative to: the largest coordinate norm or H."""
+    return max(np.linalg.norm(scenario.start), np.linalg.norm(scenario.end),
+               np.linalg.norm(scenario.source), scenario.H)
+
+
+def residuals(scenario: Scenario, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> dict[str, float]:
+    """Relative violation of each constraint of eqs. (1)-(7), and of fixed boundary velocities.
+
+    Equalities report max ||lhs - rhs|| and inequalities the largest excess, each divided
+    by its natural scale (:func:`length_scale` for positions, v_max for velocities,
+    a_max and v_min for their bounds). Zero means satisfied exactly.
+    """
+    s, dt = scenario, scenario.dt
+    L = length_scale(s)
+    start, end = np.array(s.start), np.array(s.end)
+    speed, acc = np.linalg.norm(v, axis=1), np.linalg.norm(a, axis=1)
+    out = {
+        "eq1": float(np.max(np.linalg.norm(q[1:] - q[:-1] - v[1:] * dt - a[1:] * dt**2 / 2, axis=1))) / L,
+        "eq2": float(np.max(np.linalg.norm(v[1:] - v[:-1] - a[1:] * dt, axis=1))) / s.v_max,
+        "eq3": float(np.linalg.norm(q[0] - start - v[0] * dt - a[0] * dt**2 / 2)) / L,
+        "eq4": float(np.linalg.norm(q[-1] - end)) / L,
+        "eq5": max(0.0, float(np.max(acc)) - s.a_max) / s.a_max,
+        "eq6": max(0.0, float(np.max(speed)) - s.v_max) / s.v_max,
+        "eq7": max(0.0, s.v_min - float(np.min(speed))) / s.v_min,
+    }
+    if s.v_start is not None:
+        out["v_start"] = float(np.linalg.norm(v[0] - np.array(s.v_start))) / s.v_max
+    if s.v_end is not None:
+        out["v_end"] = float(np.linalg.norm(v[-1] - np.array(s.v_end))) / s.v_max
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class Metrics:
+    """Performance of one trajectory under one scenario (Table I's columns and more).
+
+    Attributes
+    ----------
+    average_speed : float
+        Mean of ||v[n]|| over the slots (m/s).
+    sum_throughput_kbit : float
+        sum_n R[n] / 1e3: Table I's "sum throughput (kbits)", which omits dt
+        (reproduction note 1).
+    throughput_bits : float
+        dt * sum_n R[n]: the bits actually delivered.
+    energy_j : float
+        E_UAV of eq. (15), Delta_K included (J).
+    energy_efficiency : float
+        sum_throughput_kbit / energy_j: Table I's "kbits/joule" (depends on dt).
+    ee_kbit_per_j : float
+        throughput_bits / 1e3 / energy_j: the physical kbit per joule (independent of dt).
+    delta_k_j : float
+        The Delta_K part of the energy (J).
+    rate_bps, power_w, speed : ndarray
+        Per-slot rate (bit/s), propulsion power (W) and speed (m/s).
+    residuals : dict
+        Relative constraint violations of eqs. (1)-(7), see :func:`residuals`.
+    """
+
+    average_speed: float
+    sum_throughput_kbit: float
+    throughput_bits: float
+    energy_j: float
+    energy_efficiency: float
+    ee_kbit_per_j: float
+    delta_k_j: float
+    rate_bps: np.ndarray = field(repr=False)
+    power_w: np.ndarray = field(repr=False)
+    speed: np.ndarray = field(repr=False)
+    residuals: dict = field(repr=False)
+
+    @property
+    def max_residual(self) -> float:
+        """The largest relative violation over eqs. (1)-(7)."""
+        return max(self.residuals.values())
+
+    def summary(self) -> dict[str, float]:
+        """The scalar metrics as a plain dict (for tables and JSON)."""
+        return {
+            "average_speed_m_s": self.average_speed,
+            "sum_throughput_kbit": self.sum_throughput_kbit,
+            "throughput_bits": self.throughput_bits,
+            "energy_j": self.energy_j,
+            "energy_efficiency_kbit_per_j": self.energy_efficiency,
+            "ee_physical_kbit_per_j": self.ee_kbit_per_j,
+            "delta_k_j": self.delta_k_j,
+            "max_residual": self.max_residual,
+        }
+
+
+def evaluate(scenario: Scenario, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> Metrics:
+    """Metrics of the trajectory (q, v, a) under ``scenario`` (its jammers included).
+
+    Parameters
+    ----------
+    scenario : Scenario
+    q, v, a : array_like, shape (N, 2)
+        Positions (m), velocities (m/s) and accelerations (m/s^2) of the N slots.
+    """
+    q, v, a = (np.asarray(x, dtype=float) for x in (q, v, a))
+    for name, x in (("q", q), ("v", v), ("a", a)):
+        if x.shape != (scenario.N, 2):
+            raise ValueError(f"{name} must have shape (N, 2) = ({scenario.N}, 2), got {x.shape}")
+        if not np.all(np.isfinite(x)):
+            raise ValueError(f"{name} must be finite")
+    speed = np.linalg.norm(v, axis=1)
+    if np.any(speed <= 0):
+        raise ValueError("v must be nonzero in every slot: the propulsion power c2/||v|| is infinite at rest")
+    r = rate(scenario, q)
+    p = propulsion_power(scenario, v, a)
+    dk = delta_k(scenario, v)
+    e = scenario.dt * float(np.sum(p)) + dk
+    sum_kbit = float(np.sum(r)) / 1e3
+    bits = scenario.dt * float(np.sum(r))
+    return Metrics(
+        average_speed=float(np.mean(speed)),
+        sum_throughput_kbit=sum_kbit,
+        throughput_bits=bits,
+        energy_j=e,
+        energy_efficiency=sum_kbit / e,
+        ee_kbit_per_j=bits / 1e3 / e,
+        delta_k_j=dk,
+        rate_bps=r,
+        power_w=p,
+        speed=speed,
+        residuals=residuals(scenario, q, v, a),
+    )

@@ -1,0 +1,273 @@
+"""The scenario of the paper: geometry, radio and UAV parameters, with validation.
+
+A :class:`Scenario` is a frozen record in SI units whose defaults are the values of
+Section IV of Wu, Yang, Guan and Wu (IEEE WCL 2021). Every field is checked when the
+record is built, so a bad value fails here, with the field's name and what is allowed,
+and never inside a solver.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+Point = tuple[float, float]
+
+#: Side of the square in which Fig. 5 draws jammers: x in [-500, 500] m, y in [0, 1000] m.
+JAMMER_SQUARE: tuple[tuple[float, float], tuple[float, float]] = ((-500.0, 500.0), (0.0, 1000.0))
+
+
+def _point(name: str, value: Any) -> Point:
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a pair of numbers (x, y) in metres, got {value!r}") from None
+    if arr.shape != (2,):
+        raise ValueError(f"{name} must be a pair of numbers (x, y) in metres, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be finite, got {value!r}")
+    return (float(arr[0]), float(arr[1]))
+
+
+def _number(name: str, value: Any, *, positive: bool = False, nonnegative: bool = False) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise ValueError(f"{name} must be a real number, got {value!r}")
+    x = float(value)
+    if not math.isfinite(x):
+        raise ValueError(f"{name} must be finite, got {value!r}")
+    if positive and x <= 0:
+        raise ValueError(f"{name} must be > 0, got {x:g}")
+    if nonnegative and x < 0:
+        raise ValueError(f"{name} must be >= 0, got {x:g}")
+    return x
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One instance of the trajectory design problem, in SI units.
+
+    Defaults are the paper's Section IV values and its case 1 geometry and flight
+    time (T = 150 s, one jammer at the origin). Positions are horizontal ground
+    coordinates (x, y) in metres; the UAV flies at height ``H``.
+
+    Attributes
+    ----------
+    T, dt : float
+        Flight time and slot length in seconds; ``T`` must be a whole number of slots.
+    H : float
+        Flight altitude (m).
+    source, start, end : (float, float)
+        Ground source s, and the UAV's start and end points (below the UAV).
+    jammers : tuple of (float, float)
+        Ground positions of the M jammers (may be empty).
+    P_s : float
+        Source transmit power (W).
+    P_m : float or tuple of float
+        Jammer transmit power (W): one value for all jammers, or one per jammer.
+    bandwidth : float
+        B in Hz.
+    noise_dbm_per_hz : float
+        Noise power spectral density N0 in dBm/Hz (sigma^2 = N0 B).
+    beta0_db : float
+        Channel power gain at the reference distance of 1 m, in dB.
+    v_max, v_min, a_max : float
+        Speed limits (m/s) and maximum acceleration (m/s^2), eqs. (5)-(7).
+    c1, c2 : float
+        Aerodynamic constants of the propulsion power model, eq. (15).
+    g : float
+        Gravitational acceleration (m/s^2).
+    mass : float
+        J of Delta_K = J/2 (||v[N]||^2 - ||v[1]||^2) in eq. (15), in kg. The paper gives
+        no value; the default 0 makes Delta_K = 0, as in Zeng & Zhang's simulations
+        (reproduction note 3).
+    v_start, v_end : (float, float) or None
+        Fixed velocities of the first and last slot, v[1] and v[N] (m/s); None leaves
+        them free, as in the paper.
+    """
+
+    T: float = 150.0
+    dt: float = 0.5
+    H: float = 100.0
+    source: Point = (0.0, 1000.0)
+    start: Point = (-500.0, 0.0)
+    end: Point = (500.0, 0.0)
+    jammers: tuple[Point, ...] = ((0.0, 0.0),)
+    P_s: float = 0.1
+    P_m: float | tuple[float, ...] = 0.1
+    bandwidth: float = 1e5
+    noise_dbm_per_hz: float = -169.0
+    beta0_db: float = -60.0
+    v_max: float = 100.0
+    v_min: float = 3.0
+    a_max: float = 5.0
+    c1: float = 9.26e-4
+    c2: float = 2250.0
+    g: float = 9.8
+    mass: float = 0.0
+    v_start: Point | None = None
+    v_end: Point | None = None
+
+    def __post_init__(self) -> None:
+        set_ = lambda k, v: object.__setattr__(self, k, v)  # noqa: E731 (frozen dataclass)
+        for name in ("T", "dt", "H", "P_s", "bandwidth", "v_max", "v_min", "a_max", "c1", "c2", "g"):
+            set_(name, _number(name, getattr(self, name), positive=True))
+        for name in ("noise_dbm_per_hz", "beta0_db"):
+            set_(name, _number(name, getattr(self, name)))
+        set_("mass", _number("mass", self.mass, nonnegative=True))
+        for name in ("source", "start", "end"):
+            set_(name, _point(name, getattr(self, name)))
+
+        jammers = self.jammers
+        if isinstance(jammers, np.ndarray):
+            jammers = jammers.tolist()
+        if jammers is None or isinstance(jammers, (str, bytes)) or not hasattr(jammers, "__len__"):
+            raise ValueError(f"jammers must be a list of (x, y) points in metres, got {jammers!r}")
+        set_("jammers", tuple(_point(f"jammers[{i}]", j) for i, j in enumerate(jammers)))
+        M = len(self.jammers)
+
+        if isinstance(self.P_m, (list, tuple, np.ndarray)):
+            if len(self.P_m) != M:
+                raise ValueError(f"P_m must be one power or one per jammer ({M} values), got {len(self.P_m)}")
+            set_("P_m", tuple(_number(f"P_m[{i}]", p, positive=True) for i, p in enumerate(self.P_m)))
+        else:
+            set_("P_m", _number("P_m", self.P_m, positive=True))
+
+        N = self.T / self.dt
+        if abs(N - round(N)) > 1e-9 * max(1.0, N) or round(N) < 2:
+            raise ValueError(
+                f"T must be a whole number (at least 2) of slots of dt: T/dt = {self.T:g}/{self.dt:g} = {N:g}"
+            )
+        if self.v_min >= self.v_max:
+            raise ValueError(f"v_min must be < v_max, got v_min={self.v_min:g} >= v_max={self.v_max:g}")
+
+        for name in ("v_start", "v_end"):
+            value = getattr(self, name)
+            if value is not None:
+                p = _point(name, value)
+                speed = math.hypot(*p)
+                if not self.v_min <= speed <= self.v_max:
+                    raise ValueError(
+                        f"{name} must have a speed in [v_min, v_max] = [{self.v_min:g}, {self.v_max:g}] m/s, "
+                        f"got {speed:g} m/s"
+                    )
+                set_(name, p)
+
+        distance = math.dist(self.start, self.end)
+        if distance > self.v_max * self.T * (1 + 1e-12):
+            raise ValueError(
+                f"T is too short: start and end are {distance:g} m apart, more than v_max * T = "
+                f"{self.v_max:g} * {self.T:g} = {self.v_max * self.T:g} m; T must be >= {distance / self.v_max:g} s"
+            )
+
+    # ----------------------------------------------------------------- derived values
+    @property
+    def N(self) -> int:
+        """Number of time slots, T / dt."""
+        return int(round(self.T / self.dt))
+
+    @property
+    def M(self) -> int:
+        """Number of jammers."""
+        return len(self.jammers)
+
+    @property
+    def noise_power(self) -> float:
+        """sigma^2 = N0 B in watts (-119 dBm for the paper's values)."""
+        return 10 ** ((self.noise_dbm_per_hz - 30) / 10) * self.bandwidth
+
+    @property
+    def beta0(self) -> float:
+        """Reference channel gain beta0 as a linear ratio."""
+        return 10 ** (self.beta0_db / 10)
+
+    @property
+    def jammer_powers(self) -> np.ndarray:
+        """P_m of each jammer as an array of length M (W)."""
+        if isinstance(self.P_m, tuple):
+            return np.array(self.P_m, dtype=float)
+        return np.full(self.M, self.P_m, dtype=float)
+
+    @property
+    def jammer_array(self) -> np.ndarray:
+        """Jammer positions as an (M, 2) array (m)."""
+        return np.array(self.jammers, dtype=float).reshape(self.M, 2)
+
+    # ----------------------------------------------------------------- variants and I/O
+    def replace(self, **changes: Any) -> "Scenario":
+        """A copy with some fields changed (validated like a new scenario)."""
+        if "jammers" in changes and "P_m" not in changes and isinstance(self.P_m, tuple):
+            raise ValueError("P_m has one value per jammer: give P_m together with new jammers")
+        return dataclasses.replace(self, **changes)
+
+    def without_jammers(self) -> "Scenario":
+        """The same scenario with no jammers (the "Max EE without jamming" design problem)."""
+        return dataclasses.replace(self, jammers=(), P_m=() if isinstance(self.P_m, tuple) else self.P_m)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain-data form (lists and floats), the inverse of ``Scenario(**d)``."""
+        out: dict[str, Any] = {}
+        for f in dataclasses.fields(self):
+            value = getattr(self, f.name)
+            if isinstance(value, tuple):
+                value = [list(v) if isinstance(v, tuple) else v for v in value]
+            out[f.name] = value
+        return out
+
+    def key(self) -> str:
+        """A canonical JSON string of the fields, used to key cached results."""
+        return json.dumps(self.to_dict(), sort_keys=True)
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> "Scenario":
+        """Build from a mapping, rejecting unknown keys by name."""
+        allowed = [f.name for f in dataclasses.fields(cls)]
+        unknown = sorted(set(data) - set(allowed))
+        if unknown:
+            raise ValueError(f"unknown scenario field(s) {', '.join(unknown)}; allowed: {', '.join(allowed)}")
+        return cls(**data)
+
+    @classmethod
+    def from_file(cls, path: str | Path) -> "Scenario":
+        """Read a scenario from a TOML (``.toml``) or JSON (``.json``) file.
+
+        Keys are the field names; missing keys take the paper's defaults and unknown
+        keys are an error. Points are written as two-element arrays, e.g.
+        ``jammers = [[0, 0], [500, 500]]``.
+        """
+        path = Path(path)
+        text = path.read_text()
+        if path.suffix.lower() == ".toml":
+            data = tomllib.loads(text)
+        elif path.suffix.lower() == ".json":
+            data = json.loads(text)
+        else:
+            raise ValueError(f"scenario file must end in .toml or .json, got {path.name!r}")
+        if not isinstance(data, dict):
+            raise ValueError(f"{path.name}: the scenario must be a table of fields")
+        return cls.from_dict(data)
+
+
+#: Table I's four cases (Section IV): flight time and jammer positions.
+PAPER_CASES: dict[int, dict[str, Any]] = {
+    1: dict(T=150.0, jammers=((0.0, 0.0),)),
+    2: dict(T=200.0, jammers=((0.0, 0.0),)),
+    3: dict(T=200.0, jammers=((0.0, 0.0), (500.0, 500.0))),
+    4: dict(T=200.0, jammers=((0.0, 0.0), (500.0, 500.0), (300.0, 800.0))),
+}
+
+
+def paper_case(k: int, **overrides: Any) -> Scenario:
+    """Table I's case ``k`` (1..4), with the paper's Section IV parameters.
+
+    Keyword arguments override fields, e.g. ``paper_case(2, dt=2.0)``.
+    """
+    if k not in PAPER_CASES:
+        raise ValueError(f"case must be one of 1, 2, 3, 4 (Table I), got {k!r}")
+    return Scenario(**{**PAPER_CASES[k], **overrides})

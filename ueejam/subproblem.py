@@ -1,0 +1,300 @@
+"""The convex subproblem of eqs. (31)/(32), built with cvxpy, one line per equation.
+
+Given an expansion point (the previous SCA iterate), :func:`build` returns the convex
+problem
+
+    max  sum_n R~^l[n] - lambda E~_UAV        (32), or  max sum_n R~^l[n]  (Max Throughput)
+    s.t. (1)-(6), (17b), (233), (29), (30), (311), (331), (3210)
+
+over Theta = {q, v, a, L, I, tau, d_m}, with lambda a cvxpy Parameter so Dinkelbach's
+inner loop re-solves the same problem.
+
+Units (reproduction note 7). In SI units the data span 20 orders of magnitude (gains
+near 1e-10, squared distances near 1e6) and the interior-point solver stalls. So the
+solver works in scaled units: lengths in 100 m (squared distances in (100 m)^2), time in
+10 s (velocities in 10 m/s, accelerations in 1 m/s^2), and each slack L[n], I[n], d_m[n]
+as a multiple of its value at the expansion point, so that every slack is 1 there.
+Rates are in kbit/s and energy in J, so lambda is in Table I's kbit/J and F(lambda) is
+in kbit, the units of the paper's eta = 10. :class:`SubproblemSolution` returns
+everything in SI units.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import cvxpy as cp
+import numpy as np
+
+from . import model
+from .bounds import distance_sq_lower_bound, rate_lower_bound, speed_sq_lower_bound
+from .scenario import Scenario
+
+LENGTH_UNIT = 100.0  # m: squared distances are in units of (100 m)^2 (note 7)
+TIME_UNIT = 10.0  # s: velocities are in units of 10 m/s and accelerations of 1 m/s^2
+SPEED_UNIT = LENGTH_UNIT / TIME_UNIT
+ACCEL_UNIT = LENGTH_UNIT / TIME_UNIT**2
+SOLVER = "CLARABEL"
+#: Clarabel's stopping tolerances. Its defaults (1e-8) are at the edge of what double
+#: precision reaches on these problems (about 2% of the solves of Table I ended
+#: "optimal_inaccurate" with primal residuals near 1e-7); 1e-7 ends every one "optimal".
+SOLVER_OPTIONS = dict(tol_feas=1e-7, tol_gap_abs=1e-7, tol_gap_rel=1e-7)
+OBJECTIVES = ("ee", "throughput")
+
+
+class SolverError(RuntimeError):
+    """A convex solve did not end with status "optimal"; ``status`` holds cvxpy's status."""
+
+    def __init__(self, message: str, status: str | None = None):
+        super().__init__(message)
+        self.status = status
+
+
+def solve_problem(problem: cp.Problem, what: str, **options) -> float:
+    """Solve ``problem`` with Clarabel and return the wall time; raise unless "optimal".
+
+    Raises
+    ------
+    SolverError
+        With cvxpy's status, if the solver fails or ends with any status but "optimal".
+    """
+    t0 = time.perf_counter()
+    try:
+        problem.solve(solver=SOLVER, **{**SOLVER_OPTIONS, **options})
+    except cp.error.SolverError as exc:
+        raise SolverError(f"{SOLVER} failed on {what}: {exc}", "solver_error") from exc
+    if problem.status != cp.OPTIMAL:
+        raise SolverError(f"{SOLVER} ended {what} with status {problem.status!r}, not 'optimal'", problem.status)
+    return time.perf_counter() - t0
+
+
+@dataclass(frozen=True, eq=False)
+class ExpansionPoint:
+    """The SCA point (q_f, v_f) with the slack values that are tight there (SI units)."""
+
+    q: np.ndarray
+    v: np.ndarray
+    L: np.ndarray  # 1 / (P_s g_su[n]): (233) with equality, 1/W
+    I: np.ndarray  # sum_m P_m g_mu[n] + sigma^2: (244) with equality, W
+    d: np.ndarray  # ||q_f[n] - q_m||^2 with the height: (321) with equality, m^2, (N, M)
+
+    @classmethod
+    def at(cls, scenario: Scenario, q: np.ndarray, v: np.ndarray) -> "ExpansionPoint":
+        """The expansion point at trajectory (q, v), with L, I and d_m at their true values."""
+        q, v = np.asarray(q, dtype=float), np.asarray(v, dtype=float)
+        return cls(q=q, v=v, L=1 / model.signal_power(scenario, q), I=model.interference_power(scenario, q),
+                   d=model.distance_sq(q, scenario.jammer_array, scenario.H))
+
+
+@dataclass(frozen=True, eq=False)
+class SubproblemSolution:
+    """One solve of the convex subproblem, in SI units.
+
+    ``numerator`` is sum_n R~^l[n] (kbit/s, Table I's convention), ``denominator`` is
+    E~_UAV (J), ``objective`` is F(lambda) = numerator - lambda * denominator for the EE
+    problem, or the numerator for Max Throughput. ``solve_time`` is the solver's own
+    time and ``wall_time`` includes cvxpy's compilation.
+    """
+
+    q: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    L: np.ndarray
+    I: np.ndarray
+    d: np.ndarray
+    tau: np.ndarray | None
+    rate_lb: np.ndarray = field(repr=False)
+    numerator: float
+    denominator: float | None
+    objective: float
+    solve_time: float
+    wall_time: float
+    solver_iterations: int | None
+
+
+def kinematics(s: Scenario, q, v, a) -> dict[str, list]:
+    """The mobility constraints (1)-(6), and fixed boundary velocities, on scaled variables."""
+    dt = s.dt / TIME_UNIT
+    start, end = np.array(s.start) / LENGTH_UNIT, np.array(s.end) / LENGTH_UNIT
+    N = s.N
+    con = {
+        "(1)": [q[1:] == q[:-1] + v[1:] * dt + a[1:] * dt**2 / 2],
+        "(2)": [v[1:] == v[:-1] + a[1:] * dt],
+        "(3)": [q[0] == start + v[0] * dt + a[0] * dt**2 / 2],
+        "(4)": [q[N - 1] == end],
+        "(5)": [cp.norm(a, 2, axis=1) <= s.a_max / ACCEL_UNIT],
+        "(6)": [cp.norm(v, 2, axis=1) <= s.v_max / SPEED_UNIT],
+    }
+    if s.v_start is not None:
+        con["v[1] = v_start"] = [v[0] == np.array(s.v_start) / SPEED_UNIT]
+    if s.v_end is not None:
+        con["v[N] = v_end"] = [v[N - 1] == np.array(s.v_end) / SPEED_UNIT]
+    return con
+
+
+def trajectory_variables(N: int) -> tuple[cp.Variable, cp.Variable, cp.Variable]:
+    """The (N, 2) variables q, v, a in scaled units."""
+    return cp.Variable((N, 2), name="q"), cp.Variable((N, 2), name="v"), cp.Variable((N, 2), name="a")
+
+
+def trajectory_values(q, v, a) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The solved q, v, a in SI units (m, m/s, m/s^2)."""
+    return q.value * LENGTH_UNIT, v.value * SPEED_UNIT, a.value * ACCEL_UNIT
+
+
+@dataclass(eq=False)
+class Subproblem:
+    """The cvxpy problem of eq. (32) (or Max Throughput's) around one expansion point.
+
+    Attributes
+    ----------
+    problem : cvxpy.Problem
+    variables : dict
+        The cvxpy variables ``q, v, a, tau`` (scaled units; ``tau`` is None for Max
+        Throughput), the scaled slacks ``l, i, delta``, and the paper's slacks as
+        expressions in SI units: ``L = L_f l`` (1/W), ``I = I_f i`` (W) and
+        ``d = d_f delta`` (m^2, M columns; None without jammers).
+    lam : cvxpy.Parameter
+        Dinkelbach's lambda (kbit/J); unused for Max Throughput.
+    numerator, denominator : cvxpy.Expression
+        sum_n R~^l[n] in kbit/s and E~_UAV in J (None for Max Throughput).
+    constraints : dict
+        Lists of cvxpy constraints keyed by the paper's equation label.
+    """
+
+    scenario: Scenario
+    point: ExpansionPoint
+    objective_kind: str
+    problem: cp.Problem
+    variables: dict
+    lam: cp.Parameter
+    numerator: cp.Expression
+    denominator: cp.Expression | None
+    rate_lb: cp.Expression
+    constraints: dict
+
+    def solve(self, lam: float | None = None, **solver_options) -> SubproblemSolution:
+        """Solve with Clarabel (for the EE problem, at the given lambda); values in SI units.
+
+        Raises
+        ------
+        SolverError
+            If the solver's status is anything but "optimal".
+        """
+        if self.objective_kind == "ee":
+            if lam is None or not np.isfinite(lam) or lam < 0:
+                raise ValueError(f"lam must be a finite number >= 0 for the EE subproblem, got {lam!r}")
+            self.lam.value = float(lam)
+        s = self.scenario
+        what = f"the {self.objective_kind} subproblem (N={s.N}, M={s.M})"
+        wall = solve_problem(self.problem, what, **solver_options)
+        var, stats = self.variables, self.problem.solver_stats
+        num = float(self.numerator.value)
+        den = None if self.denominator is None else float(self.denominator.value)
+        q, v, a = trajectory_values(var["q"], var["v"], var["a"])
+        return SubproblemSolution(
+            q=q, v=v, a=a,
+            L=var["L"].value,
+            I=var["I"].value,
+            d=var["d"].value if var["d"] is not None else np.zeros((s.N, 0)),
+            tau=None if var["tau"] is None else var["tau"].value * SPEED_UNIT,
+            rate_lb=np.asarray(self.rate_lb.value, dtype=float),
+            numerator=num,
+            denominator=den,
+            objective=num - float(self.lam.value) * den if den is not None else num,
+            solve_time=float(stats.solve_time or 0.0),
+            wall_time=wall,
+            solver_iterations=stats.num_iters,
+        )
+
+
+def build(scenario: Scenario, point: ExpansionPoint, objective: str = "ee") -> Subproblem:
+    """Build the convex subproblem (32) around ``point``.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The design scenario; its jammers are the ones the subproblem defends against
+        (pass ``scenario.without_jammers()`` for "Max EE without jamming").
+    point : ExpansionPoint
+        The previous iterate (q_f, v_f) with its tight slacks, in SI units.
+    objective : {"ee", "throughput"}
+        "ee" builds F(lambda) of eq. (32); "throughput" drops the denominator of (31)
+        (the "Max Throughput" benchmark, reproduction note 6).
+    """
+    if objective not in OBJECTIVES:
+        raise ValueError(f"objective must be one of {OBJECTIVES}, got {objective!r}")
+    s = scenario
+    N, M, ell, u = s.N, s.M, LENGTH_UNIT, SPEED_UNIT
+    H, src, jam = s.H / ell, np.array(s.source) / ell, s.jammer_array / ell
+    v_min = s.v_min / u
+    q_f, v_f = point.q / ell, point.v / u
+
+    q, v, a = trajectory_variables(N)
+    # The slacks, each a multiple of its value at the expansion point (note 7):
+    # L[n] = L_f[n] l[n], I[n] = I_f[n] i[n], d_m[n] = d_f[n, m] delta[n, m].
+    l = cp.Variable(N, name="l", pos=True)
+    i = cp.Variable(N, name="i", pos=True)
+    delta = cp.Variable((N, M), name="delta") if M else None
+    L, I = cp.multiply(point.L, l), cp.multiply(point.I, i)
+
+    V_l = speed_sq_lower_bound(v, v_f)  # V^l[n], Sec. III-B
+    con = kinematics(s, q, v, a)  # (1)-(6)
+    con["(30)"] = [V_l >= v_min**2]  # v_min^2 <= V^l[n]
+    # (233) P_s g_su[n] >= 1/L[n]  <=>  ||q[n] - q_s||^2 + H^2 <= P_s beta0 L_f[n] l[n]
+    dist_s = cp.sum(cp.square(q - src[None, :]), axis=1) + H**2
+    con["(233)"] = [cp.multiply(dist_s, ell**2 / (s.P_s * s.beta0 * point.L)) <= l]
+    if M:
+        # (311) sum_m P_m beta0 / d_m[n] + sigma^2 <= I[n], divided by I_f[n]
+        jam_coef = s.jammer_powers[None, :] * s.beta0 / (point.d * point.I[:, None])
+        con["(311)"] = [cp.sum(cp.multiply(jam_coef, cp.inv_pos(delta)), axis=1) + s.noise_power / point.I <= i]
+        con["(331)"] = [delta >= 0]  # d_m[n] >= 0
+        con["(3210)"] = [cp.multiply(point.d / ell**2, delta) <= distance_sq_lower_bound(q, q_f, jam, H)]
+    else:
+        con["(244)"] = [s.noise_power / point.I <= i]  # no jammers: sigma^2 <= I[n]
+
+    rate_lb = rate_lower_bound(L, I, point.L, point.I, s.bandwidth / 1e3)  # (26), kbit/s
+    numerator = cp.sum(rate_lb)
+    lam = cp.Parameter(nonneg=True, name="lambda", value=0.0)
+    scale = N * s.bandwidth / 1e3  # the solver sees the objective in bit/s/Hz per slot
+
+    tau, denominator = None, None
+    if objective == "ee":
+        tau = cp.Variable(N, name="tau", pos=True)
+        con["(17b)"] = [tau >= v_min]  # tau[n] >= v_min
+        con["(29)"] = [cp.square(tau) <= V_l]  # tau[n]^2 <= V^l[n]
+        # c2/tau (1 + ||a||^2/g^2) = c2 ||(1, a/g)||^2 / tau <= c2 w[n]: one rotated cone per slot
+        w = cp.Variable(N, name="w")
+        ga = cp.hstack([np.ones((N, 1)), a / (s.g / ACCEL_UNIT)])
+        con["E~"] = [cp.SOC(w + tau, cp.hstack([2 * ga, cp.reshape(w - tau, (N, 1), order="C")]), axis=1)]
+        power = s.c1 * u**3 * cp.power(cp.norm(v, 2, axis=1), 3) + s.c2 / u * w  # W
+        denominator = s.dt * cp.sum(power) + _delta_k_upper(s, v * u, point.v)  # E~_UAV of (31), J
+        problem = cp.Problem(cp.Minimize((lam * denominator - numerator) / scale), _flatten(con))  # (32)
+    else:
+        problem = cp.Problem(cp.Maximize(numerator / scale), _flatten(con))
+
+    variables = dict(q=q, v=v, a=a, tau=tau, l=l, i=i, delta=delta, L=L, I=I,
+                     d=None if delta is None else cp.multiply(point.d, delta))
+    return Subproblem(s, point, objective, problem, variables, lam, numerator, denominator, rate_lb, con)
+
+
+def _delta_k_upper(s: Scenario, v, v_f: np.ndarray):
+    """Delta_K = J/2 (||v[N]||^2 - ||v[1]||^2), made convex (reproduction note 3).
+
+    ||v[N]||^2 is convex; -||v[1]||^2 is concave and is replaced by minus its tangent at
+    v_f[1], an upper bound that is tight at the expansion point. Fixed boundary
+    velocities make the terms constants. Zero when the mass is 0.
+    """
+    if s.mass == 0:
+        return 0.0
+    end_sq = float(np.dot(s.v_end, s.v_end)) if s.v_end is not None else cp.sum_squares(v[-1])
+    if s.v_start is not None:
+        start_sq = float(np.dot(s.v_start, s.v_start))
+    else:
+        start_sq = speed_sq_lower_bound(v[0:1], v_f[0:1])[0]
+    return 0.5 * s.mass * (end_sq - start_sq)
+
+
+def _flatten(con: dict) -> list:
+    return [c for group in con.values() for c in group]

@@ -1,0 +1,213 @@
+"""Many runs at once: scenarios x algorithms on a concurrent.futures executor.
+
+:func:`sweep` runs every algorithm on every scenario, in parallel, through the result
+cache (so an interrupted sweep resumes where it stopped), with a progress bar, and
+returns a tidy table: one row per run with its parameters, metrics and status.
+
+The executor is any :class:`concurrent.futures.Executor`: by default a local process
+pool over the machine's cores; with a dask cluster, pass ``client.get_executor()``.
+"Max EE" runs are submitted once their scenario's benchmark runs are done, so that
+the guarantee of :func:`ueejam.solve` reads them from the cache instead of solving
+them again.
+"""
+
+from __future__ import annotations
+
+import csv
+import os
+import tempfile
+import traceback
+from collections.abc import Iterable, Mapping, Sequence
+from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from tqdm.auto import tqdm
+
+from .algorithms import ALGORITHMS, Solution
+from .cache import ResultCache
+from .scenario import JAMMER_SQUARE, Scenario
+from .subproblem import SolverError
+
+
+def random_jammers(M: int, rng: np.random.Generator | int | None = None) -> tuple[tuple[float, float], ...]:
+    """M jammer positions drawn uniformly in Fig. 5's square, x in [-500, 500], y in [0, 1000] m.
+
+    Parameters
+    ----------
+    M : int
+        Number of jammers (>= 0).
+    rng : numpy Generator or seed
+    """
+    if isinstance(M, bool) or not isinstance(M, (int, np.integer)) or M < 0:
+        raise ValueError(f"M must be an integer >= 0, got {M!r}")
+    rng = np.random.default_rng(rng)
+    (x0, x1), (y0, y1) = JAMMER_SQUARE
+    xy = np.column_stack([rng.uniform(x0, x1, M), rng.uniform(y0, y1, M)])
+    return tuple((float(x), float(y)) for x, y in xy)
+
+
+@dataclass(frozen=True)
+class Task:
+    """One run of a sweep: a scenario, an algorithm, and labels for the table."""
+
+    scenario: Scenario
+    algorithm: str
+    params: Mapping = field(default_factory=dict)
+
+
+def _run(cache_dir: str, task: Task, options: dict) -> tuple[Solution | None, str, str]:
+    """Worker: solve one task through the cache; return (solution, status, message)."""
+    try:
+        return ResultCache(cache_dir).solve(task.scenario, task.algorithm, **options), "optimal", ""
+    except SolverError as exc:
+        return None, f"solver: {exc.status}", str(exc)
+    except ValueError as exc:
+        return None, "invalid", str(exc)
+    except Exception as exc:  # noqa: BLE001 (report it in the table, with the traceback)
+        return None, f"error: {type(exc).__name__}", traceback.format_exc()
+
+
+def _computation(task: Task) -> tuple[Scenario, str]:
+    """What a task computes: Max EE without jamming depends only on the scenario without jammers."""
+    if task.algorithm == "max-ee-no-jamming":
+        return task.scenario.without_jammers(), task.algorithm
+    return task.scenario, task.algorithm
+
+
+def run_tasks(tasks: Sequence[Task], *, executor: Executor | None = None, jobs: int | None = None,
+              cache: ResultCache | str | Path | None = None, progress: bool = True, desc: str = "runs",
+              **options) -> list[tuple[Solution | None, str, str]]:
+    """Run tasks on an executor through the cache; results in the order of ``tasks``.
+
+    Each distinct computation runs once (tasks that share it read it from the cache).
+    Benchmark runs go first; a "max-ee" task is submitted when the benchmark tasks of its
+    scenario are done. Failures are returned as (None, status, message).
+    """
+    tasks = list(tasks)
+    for t in tasks:
+        if t.algorithm not in ALGORITHMS:
+            raise ValueError(f"unknown algorithm {t.algorithm!r}; choose one of {', '.join(ALGORITHMS)}")
+    tmp = tempfile.TemporaryDirectory(prefix="ueejam-cache-") if cache is None else None
+    cache = ResultCache(tmp.name if tmp else cache) if not isinstance(cache, ResultCache) else cache
+    own = executor is None
+    if own:
+        executor = ProcessPoolExecutor(max_workers=jobs or os.cpu_count() or 1)
+    results: list = [None] * len(tasks)
+    followers: dict[tuple, list[int]] = {}  # computation -> the tasks that need it
+    pending: dict[Future, tuple] = {}
+    gated = options.get("guarantee", True)
+    waiting = [i for i, t in enumerate(tasks) if gated and t.algorithm == "max-ee"]
+    bar = tqdm(total=len(tasks), desc=desc, disable=not progress)
+
+    done: dict[tuple, tuple] = {}  # computation -> its result
+
+    def resolve(j: int, result: tuple) -> None:
+        sol, status, message = result
+        if sol is not None and sol.scenario != tasks[j].scenario:  # same design, other jammers: from the cache
+            sol = cache.solve(tasks[j].scenario, tasks[j].algorithm, **options)
+        results[j] = (sol, status, message)
+        bar.update(1)
+
+    def submit(i: int) -> None:
+        comp = _computation(tasks[i])
+        if comp in done:
+            resolve(i, done[comp])
+        elif comp in followers:
+            followers[comp].append(i)
+        else:
+            followers[comp] = [i]
+            pending[executor.submit(_run, str(cache.directory), tasks[i], options)] = comp
+
+    def benchmarks_done(j: int) -> bool:
+        return all(results[i] is not None for i, t in enumerate(tasks)
+                   if t.scenario == tasks[j].scenario and t.algorithm != "max-ee")
+
+    try:
+        for i in range(len(tasks)):
+            if i not in waiting:
+                submit(i)
+        while pending or waiting:
+            if pending:
+                finished, _ = wait(list(pending), return_when=FIRST_COMPLETED)
+                for fut in finished:
+                    comp = pending.pop(fut)
+                    done[comp] = fut.result()
+                    for j in followers.pop(comp):
+                        resolve(j, done[comp])
+            for j in [j for j in waiting if not pending or benchmarks_done(j)]:
+                waiting.remove(j)
+                submit(j)
+    finally:
+        bar.close()
+        if own:
+            executor.shutdown()
+        if tmp is not None:
+            tmp.cleanup()
+    return results
+
+
+def sweep(scenarios: Iterable[Scenario] | Iterable[tuple[Mapping, Scenario]],
+          algorithms: Sequence[str] = ALGORITHMS, *, executor: Executor | None = None, jobs: int | None = None,
+          cache: ResultCache | str | Path | None = None, progress: bool = True, **options) -> list[dict]:
+    """Run every algorithm on every scenario, in parallel, through the result cache.
+
+    Parameters
+    ----------
+    scenarios : iterable of Scenario, or of (params, Scenario)
+        ``params`` (a mapping, e.g. ``{"M": 2, "draw": 7}``) become columns of the table.
+    algorithms : sequence of str
+    executor : concurrent.futures.Executor, optional
+        Default: a process pool with ``jobs`` workers (default: the machine's cores).
+        For a dask.distributed cluster, pass ``client.get_executor()``.
+    cache : ResultCache or path, optional
+        Where results are kept; a rerun (or an interrupted sweep) loads what is there.
+        Default: a temporary cache for this call only.
+    progress : bool
+        Show a tqdm progress bar.
+    **options
+        Passed to :func:`ueejam.solve` for every run.
+
+    Returns
+    -------
+    list of dict
+        One row per run: the params, ``algorithm``, ``T``, ``M``, ``dt``, ``status``
+        ("optimal", or why the run failed, with ``message``), the scalar metrics (NaN
+        for a failed run), ``solves`` and ``converged``.
+    """
+    items = [({}, x) if isinstance(x, Scenario) else (dict(x[0]), x[1]) for x in scenarios]
+    for _, s in items:
+        if not isinstance(s, Scenario):
+            raise ValueError(f"scenarios must be Scenario objects or (params, Scenario) pairs, got {s!r}")
+    tasks = [Task(s, alg, p) for p, s in items for alg in algorithms]
+    results = run_tasks(tasks, executor=executor, jobs=jobs, cache=cache, progress=progress, desc="sweep",
+                        **options)
+    return [_row(t, r) for t, r in zip(tasks, results)]
+
+
+_METRIC_KEYS = ("average_speed_m_s", "sum_throughput_kbit", "throughput_bits", "energy_j",
+                "energy_efficiency_kbit_per_j", "ee_physical_kbit_per_j", "delta_k_j", "max_residual")
+
+
+def _row(task: Task, result: tuple[Solution | None, str, str]) -> dict:
+    sol, status, message = result
+    s = task.scenario
+    row = {**task.params, "algorithm": task.algorithm, "T": s.T, "M": s.M, "dt": s.dt, "status": status,
+           "message": message}
+    if sol is None:
+        row.update({k: float("nan") for k in _METRIC_KEYS}, solves=0, converged=False)
+    else:
+        row.update(sol.metrics.summary(), solves=sol.solves, converged=sol.converged)
+    return row
+
+
+def write_csv(rows: Sequence[dict], path: str | Path) -> None:
+    """Write sweep rows as CSV (columns in first-seen order)."""
+    columns: list[str] = []
+    for r in rows:
+        columns += [k for k in r if k not in columns]
+    with open(path, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=columns)
+        w.writeheader()
+        w.writerows(rows)

@@ -1,0 +1,158 @@
+"""Table I of the paper: its 12 runs, our numbers beside the paper's, and the checks.
+
+The reproduction uses the paper's setting: Section IV's parameters, dt = 0.5 s,
+Delta_K = 0 (note 3), the straight-line initial point of the paper's reference
+(note 5), and for Max EE the guarantee of :func:`ueejam.solve` (never worse than the
+benchmarks). Other starts reach higher EE on some cases; the book shows them.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from .algorithms import Solution
+from .scenario import paper_case
+from .sweep import Task, run_tasks
+
+#: Options of :func:`ueejam.solve` for the Table I runs.
+TABLE1_OPTIONS = dict(start="straight")
+#: Largest relative differences from the paper that the reproduction accepts.
+TOLERANCES = {"sum_throughput_kbit": 0.10, "energy_j": 0.20, "average_speed_m_s": 0.15}
+#: Table I's columns: (key in our metrics and the paper's CSV, heading).
+COLUMNS = (("average_speed_m_s", "speed (m/s)"), ("sum_throughput_kbit", "throughput (kbit)"),
+           ("energy_j", "energy (J)"), ("energy_efficiency_kbit_per_j", "EE (kbit/J)"))
+CASES = (1, 2, 3, 4)
+
+
+def paper_table1() -> list[dict]:
+    """The paper's Table I as rows (algorithm, case, and the four columns)."""
+    text = resources.files("ueejam").joinpath("data/table1.csv").read_text()
+    rows = []
+    for r in csv.DictReader(text.splitlines()):
+        rows.append({"algorithm": r["algorithm"], "case": int(r["case"]),
+                     **{k: float(r[k]) for k, _ in COLUMNS}})
+    return rows
+
+
+def table1_tasks(**overrides) -> list[Task]:
+    """The 12 runs, in the paper's order (algorithm-major); ``overrides`` change the scenarios."""
+    order = ("max-throughput", "max-ee-no-jamming", "max-ee")
+    return [Task(paper_case(k, **overrides), alg, {"case": k}) for alg in order for k in CASES]
+
+
+def run_table1(*, jobs: int | None = None, executor=None, cache=None, progress: bool = True,
+               scenario_overrides: dict | None = None, **options) -> dict[tuple[str, int], Solution]:
+    """Solve the 12 runs of Table I (in parallel, through the cache).
+
+    Returns
+    -------
+    dict
+        ``{(algorithm, case): Solution}``.
+
+    Raises
+    ------
+    RuntimeError
+        If any run fails, with each failed run's status.
+    """
+    tasks = table1_tasks(**(scenario_overrides or {}))
+    results = run_tasks(tasks, executor=executor, jobs=jobs, cache=cache, progress=progress, desc="Table I",
+                        **{**TABLE1_OPTIONS, **options})
+    failed = [f"{t.algorithm} case {t.params['case']}: {status}: {msg}"
+              for t, (sol, status, msg) in zip(tasks, results) if sol is None]
+    if failed:
+        raise RuntimeError("Table I runs failed:\n" + "\n".join(failed))
+    return {(t.algorithm, t.params["case"]): sol for t, (sol, _, _) in zip(tasks, results)}
+
+
+def table1_rows(solutions: dict[tuple[str, int], Solution]) -> list[dict]:
+    """Our Table I beside the paper's, with relative differences (ours / paper - 1)."""
+    rows = []
+    for p in paper_table1():
+        sol = solutions[(p["algorithm"], p["case"])]
+        ours = sol.metrics.summary()
+        row = {"algorithm": p["algorithm"], "case": p["case"]}
+        for key, _ in COLUMNS:
+            row[f"paper_{key}"] = p[key]
+            row[f"ours_{key}"] = ours[key]
+            row[f"reldiff_{key}"] = ours[key] / p[key] - 1
+        row["ours_ee_physical_kbit_per_j"] = ours["ee_physical_kbit_per_j"]
+        row["max_residual"] = ours["max_residual"]
+        row["solves"] = sol.solves
+        row["start"] = sol.start
+        row["converged"] = sol.converged
+        row["wall_time_s"] = sol.wall_time
+        rows.append(row)
+    return rows
+
+
+def check_table1(rows: list[dict]) -> list[str]:
+    """The reproduction's checks (issue "core library"): an empty list when all hold.
+
+    Every row within :data:`TOLERANCES` of the paper; every Max-EE EE at least the
+    paper's; in every case EE(Max EE) > EE(Max EE without jamming) > EE(Max Throughput);
+    the Max-EE-without-jamming energy equal in cases 2-4; eqs. (1)-(7) held to 1e-6.
+    """
+    failures = []
+    by = {(r["algorithm"], r["case"]): r for r in rows}
+    for r in rows:
+        name = f"{r['algorithm']} case {r['case']}"
+        for key, tol in TOLERANCES.items():
+            d = r[f"reldiff_{key}"]
+            if abs(d) > tol:
+                failures.append(f"{name}: {key} differs from the paper by {d:+.1%} (allowed {tol:.0%})")
+        if r["max_residual"] > 1e-6:
+            failures.append(f"{name}: eqs. (1)-(7) violated by {r['max_residual']:.1e} (relative)")
+        if r["algorithm"] == "max-ee" and r["ours_energy_efficiency_kbit_per_j"] < r["paper_energy_efficiency_kbit_per_j"]:
+            failures.append(f"{name}: EE {r['ours_energy_efficiency_kbit_per_j']:.3f} below the paper's "
+                            f"{r['paper_energy_efficiency_kbit_per_j']:.3f}")
+    ee = "ours_energy_efficiency_kbit_per_j"
+    for k in CASES:
+        a, b, c = (by[(alg, k)][ee] for alg in ("max-ee", "max-ee-no-jamming", "max-throughput"))
+        if not a > b > c:
+            failures.append(f"case {k}: EE order Max EE {a:.3f} > without jamming {b:.3f} > Max Throughput {c:.3f} fails")
+    energies = [by[("max-ee-no-jamming", k)]["ours_energy_j"] for k in (2, 3, 4)]
+    if max(energies) - min(energies) > 1e-9 * max(energies):
+        failures.append(f"Max EE without jamming: energies of cases 2-4 differ: {energies}")
+    return failures
+
+
+def format_table1(rows: list[dict]) -> str:
+    """Paper, ours and relative difference side by side, as fixed-width text."""
+    head = f"{'algorithm':<18} {'case':>4}"
+    for _, title in COLUMNS:
+        head += f" | {title:^30}"
+    sub = f"{'':<18} {'':>4}" + "".join(f" | {'paper':>10} {'ours':>10} {'diff':>7}" for _ in COLUMNS)
+    lines = [head, sub, "-" * len(sub)]
+    for r in rows:
+        line = f"{r['algorithm']:<18} {r['case']:>4}"
+        for key, _ in COLUMNS:
+            p, o = r[f"paper_{key}"], r[f"ours_{key}"]
+            fmt = ".2f" if "efficiency" in key else (".1f" if "speed" in key else ".0f")
+            line += f" | {p:>10{fmt}} {o:>10{fmt}} {r[f'reldiff_{key}']:>+7.1%}"
+        lines.append(line)
+    lines.append("Throughput and EE in Table I's convention: sum_n R[n] without dt (note 1); "
+                 "physical kbit/J = EE * dt.")
+    return "\n".join(lines)
+
+
+def write_table1(out: str | Path, rows: list[dict], solutions: dict[tuple[str, int], Solution]) -> list[Path]:
+    """Write ``table1.csv``, ``table1.json`` and ``trajectories/<algorithm>-case<k>.npz`` (q, v, a)."""
+    out = Path(out)
+    (out / "trajectories").mkdir(parents=True, exist_ok=True)
+    written = [out / "table1.csv", out / "table1.json"]
+    with open(written[0], "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    written[1].write_text(json.dumps(rows, indent=2, default=float))
+    for (alg, k), sol in solutions.items():
+        path = out / "trajectories" / f"{alg}-case{k}.npz"
+        np.savez(path, q=sol.q, v=sol.v, a=sol.a)
+        written.append(path)
+    return written
+
