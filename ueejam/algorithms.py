@@ -41,7 +41,7 @@ from . import model
 from .initial import Trajectory, check_feasible, default_start, over_source, straight_line, track
 from .model import Metrics
 from .scenario import Scenario
-from .subproblem import ExpansionPoint, build
+from .subproblem import SOLVE_COUNTER, ExpansionPoint, build
 
 ALGORITHMS = ("max-ee", "max-throughput", "max-ee-no-jamming")
 STRATEGIES = ("algorithm1", "merged", "fast")
@@ -112,6 +112,9 @@ class Solution:
         For multi-start runs, each start's label and the EE (or throughput) it reached.
     wall_time : float
         Seconds for the whole call.
+    total_solves, total_solver_time : int, float
+        Every convex solve of the call (all starts, tracking QPs and any benchmark runs
+        it solved itself), and the seconds spent inside the solver.
     """
 
     scenario: Scenario
@@ -126,6 +129,8 @@ class Solution:
     options: dict = field(default_factory=dict)
     candidates: tuple[tuple[str, float], ...] = ()
     wall_time: float = 0.0
+    total_solves: int = 0
+    total_solver_time: float = 0.0
 
     @property
     def trajectory(self) -> Trajectory:
@@ -295,6 +300,7 @@ def solve(scenario: Scenario, algorithm: str = "max-ee", *, start="auto", strate
         If a convex solve does not end "optimal".
     """
     t0 = time.perf_counter()
+    solves0, solver_time0 = SOLVE_COUNTER.solves, SOLVE_COUNTER.solver_time
     if algorithm not in ALGORITHMS:
         raise ValueError(f"unknown algorithm {algorithm!r}; choose one of {', '.join(ALGORITHMS)}")
     if strategy not in STRATEGIES:
@@ -383,4 +389,5 @@ def solve(scenario: Scenario, algorithm: str = "max-ee", *, start="auto", strate
         metrics=model.evaluate(scenario, best.traj.q, best.traj.v, best.traj.a),
         history=best.history, converged=best.converged, start=label, options=options,
         candidates=candidates, wall_time=time.perf_counter() - t0,
+        total_solves=SOLVE_COUNTER.solves - solves0, total_solver_time=SOLVE_COUNTER.solver_time - solver_time0,
     )

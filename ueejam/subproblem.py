@@ -51,6 +51,18 @@ class SolverError(RuntimeError):
         self.status = status
 
 
+@dataclass
+class SolveCounter:
+    """Convex solves in this process, and seconds inside the solver (for accounting)."""
+
+    solves: int = 0
+    solver_time: float = 0.0
+
+
+#: Every call of :func:`solve_problem` adds to this counter.
+SOLVE_COUNTER = SolveCounter()
+
+
 def solve_problem(problem: cp.Problem, what: str, **options) -> float:
     """Solve ``problem`` with Clarabel and return the wall time; raise unless "optimal".
 
@@ -64,6 +76,8 @@ def solve_problem(problem: cp.Problem, what: str, **options) -> float:
         problem.solve(solver=SOLVER, **{**SOLVER_OPTIONS, **options})
     except cp.error.SolverError as exc:
         raise SolverError(f"{SOLVER} failed on {what}: {exc}", "solver_error") from exc
+    SOLVE_COUNTER.solves += 1
+    SOLVE_COUNTER.solver_time += float(problem.solver_stats.solve_time or 0.0)
     if problem.status != cp.OPTIMAL:
         raise SolverError(f"{SOLVER} ended {what} with status {problem.status!r}, not 'optimal'", problem.status)
     return time.perf_counter() - t0
