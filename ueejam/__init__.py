@@ -5,7 +5,7 @@ UAV-Enabled Communication Under Malicious Jamming", IEEE Wireless Communications
 Letters 10(2), 2021.
 """
 
-from .algorithms import ALGORITHMS, Iteration, Solution, solve
+from .algorithms import ALGORITHMS, STRATEGIES, Iteration, Solution, resample, solve
 from .initial import Trajectory, default_start, over_source, straight_line, track
 from .model import Metrics, evaluate
 from .scenario import PAPER_CASES, Scenario, paper_case
@@ -14,6 +14,6 @@ from .subproblem import SolverError
 __version__ = "0.1.0"
 
 __all__ = [
-    "ALGORITHMS", "Iteration", "Metrics", "PAPER_CASES", "Scenario", "Solution", "SolverError", "Trajectory",
-    "default_start", "evaluate", "over_source", "paper_case", "solve", "straight_line", "track",
+    "ALGORITHMS", "STRATEGIES", "Iteration", "Metrics", "PAPER_CASES", "Scenario", "Solution", "SolverError", "Trajectory",
+    "default_start", "evaluate", "over_source", "paper_case", "resample", "solve", "straight_line", "track",
 ]

@@ -26,7 +26,7 @@ Strategies
     Each step still cannot decrease the EE (see :func:`_sca`).
 ``"fast"`` (default)
     ``"merged"`` with coarse-to-fine continuation: converge with ``coarse_dt`` slots,
-    map the result to the scenario's slots (:func:`refine_start`), and converge there.
+    map the result to the scenario's slots (:func:`resample`), and converge there.
 """
 
 from __future__ import annotations
@@ -216,17 +216,20 @@ def _sca(design: Scenario, kind: str, start: Trajectory, *, nested: bool, mu: fl
     return _Run(traj, tuple(history), converged)
 
 
-def refine_start(coarse: Scenario, traj: Trajectory, fine: Scenario) -> Trajectory:
-    """Map a trajectory of the coarse slots onto the fine slots of ``fine`` (feasibly).
+def resample(traj: Trajectory, old: Scenario, new: Scenario) -> Trajectory:
+    """Map a trajectory of scenario ``old`` onto the slots of ``new``, feasibly.
 
-    The positions are interpolated linearly in time at the fine slot ends, then made
-    exactly feasible for the fine kinematics by :func:`track`.
+    The path is kept and re-timed: position at fraction t/T of the old flight becomes
+    the position at the same fraction of the new one, interpolated linearly at the new
+    slot ends. :func:`ueejam.track` then makes it exactly feasible for the new
+    kinematics (slot length, flight time, limits). Used for coarse-to-fine solving
+    and to warm-start after the flight time changes.
     """
-    t_coarse = np.concatenate([[0.0], coarse.dt * np.arange(1, coarse.N + 1)])
-    t_fine = fine.dt * np.arange(1, fine.N + 1)
-    q = np.vstack([np.array(coarse.start), traj.q])
-    q_ref = np.column_stack([np.interp(t_fine, t_coarse, q[:, j]) for j in range(2)])
-    return track(fine, q_ref, label=f"refined from dt = {coarse.dt:g} s")
+    t_old = np.concatenate([[0.0], np.arange(1, old.N + 1) / old.N])
+    t_new = np.arange(1, new.N + 1) / new.N
+    q = np.vstack([np.array(old.start), traj.q])
+    q_ref = np.column_stack([np.interp(t_new, t_old, q[:, j]) for j in range(2)])
+    return track(new, q_ref, label=f"resampled from dt = {old.dt:g} s, T = {old.T:g} s")
 
 
 _NAMED_STARTS = {"straight": straight_line, "over-source": over_source, "default": default_start}
@@ -343,7 +346,7 @@ def solve(scenario: Scenario, algorithm: str = "max-ee", *, start="auto", strate
             coarse = design.replace(dt=coarse_dt)
             c_start = spec(coarse)
             c_run = _sca(coarse, kind, c_start, **sca)
-            run = _sca(design, kind, refine_start(coarse, c_run.traj, design), **sca)
+            run = _sca(design, kind, resample(c_run.traj, coarse, design), **sca)
             runs.append((c_start.label, _Run(run.traj, c_run.history + run.history, run.converged)))
         else:
             traj = spec(design)
