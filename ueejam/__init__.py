@@ -6,14 +6,17 @@ Letters 10(2), 2021.
 """
 
 from .algorithms import ALGORITHMS, STRATEGIES, Iteration, Solution, resample, solve
+from .cache import ResultCache
 from .initial import Trajectory, default_start, over_source, straight_line, track
 from .model import Metrics, evaluate
 from .scenario import PAPER_CASES, Scenario, paper_case
 from .subproblem import SolverError
+from .sweep import random_jammers, sweep
 
 __version__ = "0.1.0"
 
 __all__ = [
-    "ALGORITHMS", "STRATEGIES", "Iteration", "Metrics", "PAPER_CASES", "Scenario", "Solution", "SolverError", "Trajectory",
-    "default_start", "evaluate", "over_source", "paper_case", "resample", "solve", "straight_line", "track",
+    "ALGORITHMS", "STRATEGIES", "Iteration", "Metrics", "PAPER_CASES", "ResultCache", "Scenario", "Solution",
+    "SolverError", "Trajectory", "default_start", "evaluate", "over_source", "paper_case", "random_jammers",
+    "resample", "solve", "straight_line", "sweep", "track",
 ]

@@ -160,7 +160,7 @@ def _objective_of(design: Scenario, kind: str, traj: Trajectory) -> float:
 
 
 def _sca(design: Scenario, kind: str, start: Trajectory, *, nested: bool, mu: float, eta: float,
-         max_outer: int, max_inner: int, rebuild_each_solve: bool = False,
+         max_outer: int, max_inner: int, rebuild_each_solve: bool = False, bound_height: bool = True,
          solver_options: dict | None = None, callback: Callable[[Iteration, Trajectory], None] | None = None) -> _Run:
     """SCA from a feasible ``start`` on ``design`` ("ee" objective or "throughput").
 
@@ -180,14 +180,14 @@ def _sca(design: Scenario, kind: str, start: Trajectory, *, nested: bool, mu: fl
     for k in range(1, max_outer + 1):
         t0 = time.perf_counter()
         point = ExpansionPoint.at(design, traj.q, traj.v)
-        sp = build(design, point, kind)
+        sp = build(design, point, kind, bound_height)
         lams, Fs, solver_time = [], [], 0.0
         inner_ok = True
         if kind == "ee":
             lam = current  # lambda^k = sum R~^l / E~ at the expansion point (Algorithm 1, step 3)
             for j in range(max_inner if nested else 1):
                 if rebuild_each_solve and j:
-                    sp = build(design, point, kind)
+                    sp = build(design, point, kind, bound_height)
                 sol = sp.solve(lam, **opts)  # step 5: Theta^k from (32)
                 solver_time += sol.solve_time
                 lams.append(lam)
@@ -250,7 +250,7 @@ def _start_spec(scenario: Scenario, spec):
 def solve(scenario: Scenario, algorithm: str = "max-ee", *, start="auto", strategy: str = "fast",
           mu: float = 1e-3, eta: float = 10.0, max_outer: int = 200, max_inner: int = 50,
           coarse_dt: float = 2.0, guarantee: bool = True, benchmarks: Sequence[Solution] | None = None,
-          solver_options: dict | None = None, rebuild_each_solve: bool = False,
+          solver_options: dict | None = None, rebuild_each_solve: bool = False, bound_height: bool = True,
           callback: Callable[[Iteration, Trajectory], None] | None = None) -> Solution:
     """Design the UAV trajectory with one of the paper's three algorithms.
 
@@ -265,9 +265,10 @@ def solve(scenario: Scenario, algorithm: str = "max-ee", *, start="auto", strate
         best result is returned; a given trajectory is itself a candidate.
 
         "auto" runs SCA from both named starts (those that exist) and keeps the better;
-        for "max-throughput" it uses only the first that exists of over-source and
-        straight, since the throughput they reach differs by less than 0.1%. Table I
-        uses "straight", the initial point of the paper's reference (note 5).
+        with the "fast" strategy both converge on the coarse slots and only the better
+        is refined. For "max-throughput" it uses only the first that exists of
+        over-source and straight, since the throughput they reach differs by less than
+        0.1%. Table I uses "straight", the initial point of the paper's reference (note 5).
     strategy : {"fast", "merged", "algorithm1"}
         See the module docstring. "algorithm1" is the paper's nested loops.
     mu, eta : float
@@ -291,6 +292,9 @@ def solve(scenario: Scenario, algorithm: str = "max-ee", *, start="auto", strate
         Extra Clarabel settings.
     rebuild_each_solve : bool
         Build the cvxpy problem again for every inner solve (for benchmarking only).
+    bound_height : bool
+        Keep H^2 in the jammer-distance bound (335); False uses the bound as printed
+        in the paper (reproduction note 2).
     callback : callable, optional
         Called as ``callback(iteration, trajectory)`` after every outer iteration.
 
@@ -315,7 +319,8 @@ def solve(scenario: Scenario, algorithm: str = "max-ee", *, start="auto", strate
         if isinstance(value, bool) or not (isinstance(value, int) and value >= 1):
             raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
     options = dict(strategy=strategy, mu=mu, eta=eta, max_outer=max_outer, max_inner=max_inner,
-                   coarse_dt=coarse_dt, solver_options=solver_options, rebuild_each_solve=rebuild_each_solve)
+                   coarse_dt=coarse_dt, solver_options=solver_options, rebuild_each_solve=rebuild_each_solve,
+                   bound_height=bound_height)
     if not isinstance(guarantee, bool):
         raise ValueError(f"guarantee must be True or False, got {guarantee!r}")
 
@@ -328,7 +333,8 @@ def solve(scenario: Scenario, algorithm: str = "max-ee", *, start="auto", strate
             "fix v_start and v_end, or lower the mass"
         )
     sca = dict(nested=strategy == "algorithm1", mu=mu, eta=eta, max_outer=max_outer, max_inner=max_inner,
-               rebuild_each_solve=rebuild_each_solve, solver_options=solver_options, callback=callback)
+               rebuild_each_solve=rebuild_each_solve, bound_height=bound_height, solver_options=solver_options,
+               callback=callback)
     coarse_n = scenario.T / coarse_dt
     # Max Throughput hovers at v_min in circles a few metres across, which coarse slots
     # cannot represent (its 2 s slots reverse direction from one slot to the next), so
@@ -354,18 +360,26 @@ def solve(scenario: Scenario, algorithm: str = "max-ee", *, start="auto", strate
 
     if isinstance(start, str) and start == "auto":
         builders = [over_source, straight_line] if kind == "throughput" else [straight_line, over_source]
-        reasons = []
+        stage = design.replace(dt=coarse_dt) if two_stage else design
+        starts, reasons = [], []
         for make in builders:
             try:
-                make(scenario)  # raises ValueError, with the reason, where this start does not exist
-            except ValueError as exc:
+                starts.append(make(stage))
+            except ValueError as exc:  # this start does not exist here; say why if none does
                 reasons.append(str(exc))
-                continue
-            run_from(make)
-            if kind == "throughput":
+            if kind == "throughput" and starts:
                 break
-        if not runs:
+        if not starts:
             raise ValueError("no starting point exists for this scenario: " + "; ".join(reasons))
+        if two_stage:
+            # converge every start on the coarse slots, and refine only the best of them
+            coarse_runs = [(t.label, _sca(stage, kind, t, **sca)) for t in starts]
+            label, c_run = max(coarse_runs, key=lambda lr: _objective_of(stage, kind, lr[1].traj))
+            run = _sca(design, kind, resample(c_run.traj, stage, design), **sca)
+            runs.append((label, _Run(run.traj, c_run.history + run.history, run.converged)))
+        else:
+            for t in starts:
+                runs.append((t.label, _sca(design, kind, t, **sca)))
     else:
         specs = list(start) if isinstance(start, (list, tuple)) else [start]
         if not specs:

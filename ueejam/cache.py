@@ -51,7 +51,10 @@ def _compute(design: dict, algorithm: str, options: dict, code: str, cache_dir: 
     """The cached function: solve the design scenario (``code`` only keys the entry)."""
     scenario = Scenario.from_dict(design)
     if algorithm == "max-ee" and options.get("guarantee", True):
+        # the benchmarks as solve() would run them: same options, a named start or "auto"
         bench = {k: v for k, v in options.items() if k != "guarantee"}
+        if not isinstance(bench.get("start", "auto"), str):
+            bench["start"] = "auto"
         cache = ResultCache(cache_dir)
         options = {**options, "benchmarks": [cache.solve(scenario, alg, **bench)
                                              for alg in ("max-throughput", "max-ee-no-jamming")]}

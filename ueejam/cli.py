@@ -1,4 +1,4 @@
-"""Command line: ``python -m ueejam {table1,solve,scenario,bench}``."""
+"""Command line: ``python -m ueejam {table1,solve,scenario,bench,bench-explorer}``."""
 
 from __future__ import annotations
 
@@ -92,6 +92,13 @@ def cmd_bench(args) -> int:
     return run_bench(jobs=args.jobs, large=not args.skip_large)
 
 
+def cmd_bench_explorer(args) -> int:
+    from .widgets import bench_explorer
+
+    bench_explorer(changes=args.changes, dt=args.dt)
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m ueejam", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -120,6 +127,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--jobs", type=_positive_int, default=None, help="parallel processes for ours (default: all cores)")
     p.add_argument("--skip-large", action="store_true", help="skip the N = 400, M = 3 per-run figures")
     p.set_defaults(func=cmd_bench)
+
+    p = sub.add_parser("bench-explorer", help="time the classroom explorer's re-solve after small changes")
+    p.add_argument("--changes", type=_positive_int, default=12, help="number of small changes (default 12)")
+    p.add_argument("--dt", type=float, choices=(2.0, 1.0, 0.5), default=2.0, help="slot length in s (default 2)")
+    p.set_defaults(func=cmd_bench_explorer)
 
     args = parser.parse_args(argv)
     try:

@@ -89,7 +89,7 @@ def plot_trajectories(scenario: Scenario, solutions: Mapping[str, object], ax=No
         style = STYLE.get(alg, dict(label=str(alg)))
         ax.plot(q[:, 0], q[:, 1], **style)
     plot_nodes(scenario, ax, legend=False)
-    ax.legend(loc="lower center", fontsize="small")
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, fontsize="small")
     if title:
         ax.set_title(title)
     return ax
@@ -154,6 +154,7 @@ def animate_iterations(scenario: Scenario, trajectories: Sequence[np.ndarray], l
     """
     fig, ax = plt.subplots(figsize=(5.5, 5))
     plot_nodes(scenario, ax, legend=False)
+    ax.set_aspect("equal", adjustable="box")
     allq = np.vstack(trajectories)
     pad = 60
     ax.set_xlim(allq[:, 0].min() - pad, allq[:, 0].max() + pad)

@@ -22,6 +22,7 @@ everything in SI units.
 from __future__ import annotations
 
 import time
+import warnings
 from dataclasses import dataclass, field
 
 import cvxpy as cp
@@ -37,9 +38,11 @@ SPEED_UNIT = LENGTH_UNIT / TIME_UNIT
 ACCEL_UNIT = LENGTH_UNIT / TIME_UNIT**2
 SOLVER = "CLARABEL"
 #: Clarabel's stopping tolerances. Its defaults (1e-8) are at the edge of what double
-#: precision reaches on these problems (about 2% of the solves of Table I ended
-#: "optimal_inaccurate" with primal residuals near 1e-7); 1e-7 ends every one "optimal".
-SOLVER_OPTIONS = dict(tol_feas=1e-7, tol_gap_abs=1e-7, tol_gap_rel=1e-7)
+#: precision reaches on these problems: half the Max-Throughput subproblems of Table I's
+#: case 4, and some with four or five jammers even at 1e-7, ended "optimal_inaccurate",
+#: their duality gap stalled just above the tolerance. A relative gap of 1e-6 (on an
+#: objective that is bounded by the tolerance of the outer loop, 1e-3) ends them "optimal".
+SOLVER_OPTIONS = dict(tol_feas=1e-7, tol_gap_abs=1e-6, tol_gap_rel=1e-6)
 OBJECTIVES = ("ee", "throughput")
 
 
@@ -73,7 +76,9 @@ def solve_problem(problem: cp.Problem, what: str, **options) -> float:
     """
     t0 = time.perf_counter()
     try:
-        problem.solve(solver=SOLVER, **{**SOLVER_OPTIONS, **options})
+        with warnings.catch_warnings():  # cvxpy warns of an inaccurate solution; we raise instead
+            warnings.filterwarnings("ignore", message="Solution may be inaccurate", category=UserWarning)
+            problem.solve(solver=SOLVER, **{**SOLVER_OPTIONS, **options})
     except cp.error.SolverError as exc:
         raise SolverError(f"{SOLVER} failed on {what}: {exc}", "solver_error") from exc
     SOLVE_COUNTER.solves += 1
@@ -223,7 +228,7 @@ class Subproblem:
         )
 
 
-def build(scenario: Scenario, point: ExpansionPoint, objective: str = "ee") -> Subproblem:
+def build(scenario: Scenario, point: ExpansionPoint, objective: str = "ee", bound_height: bool = True) -> Subproblem:
     """Build the convex subproblem (32) around ``point``.
 
     Parameters
@@ -236,6 +241,9 @@ def build(scenario: Scenario, point: ExpansionPoint, objective: str = "ee") -> S
     objective : {"ee", "throughput"}
         "ee" builds F(lambda) of eq. (32); "throughput" drops the denominator of (31)
         (the "Max Throughput" benchmark, reproduction note 6).
+    bound_height : bool
+        Include the UAV's height H^2 in the jammer-distance bound (335). False uses the
+        bound as printed, which underestimates every jammer distance by H^2 (note 2).
     """
     if objective not in OBJECTIVES:
         raise ValueError(f"objective must be one of {OBJECTIVES}, got {objective!r}")
@@ -264,7 +272,8 @@ def build(scenario: Scenario, point: ExpansionPoint, objective: str = "ee") -> S
         jam_coef = s.jammer_powers[None, :] * s.beta0 / (point.d * point.I[:, None])
         con["(311)"] = [cp.sum(cp.multiply(jam_coef, cp.inv_pos(delta)), axis=1) + s.noise_power / point.I <= i]
         con["(331)"] = [delta >= 0]  # d_m[n] >= 0
-        con["(3210)"] = [cp.multiply(point.d / ell**2, delta) <= distance_sq_lower_bound(q, q_f, jam, H)]
+        q_l = distance_sq_lower_bound(q, q_f, jam, H if bound_height else 0.0)  # q^l_{u,m}[n] of (335)
+        con["(3210)"] = [cp.multiply(point.d / ell**2, delta) <= q_l]  # d_m[n] <= q^l_{u,m}[n]
     else:
         con["(244)"] = [s.noise_power / point.I <= i]  # no jammers: sigma^2 <= I[n]
 

@@ -140,6 +140,23 @@ def format_table1(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
+def table1_html(rows: list[dict]) -> str:
+    """Table I as an HTML table: paper, ours and the relative difference for each column."""
+    names = {"max-throughput": "Max Throughput", "max-ee-no-jamming": "Max EE without jamming", "max-ee": "Max EE"}
+    head = "".join(f'<th colspan="3">{title}</th>' for _, title in COLUMNS)
+    sub = "".join("<th>paper</th><th>ours</th><th>diff</th>" for _ in COLUMNS)
+    body = []
+    for r in rows:
+        cells = [f"<td>{names[r['algorithm']]}</td><td>{r['case']}</td>"]
+        for key, _ in COLUMNS:
+            fmt = ".2f" if "efficiency" in key else (".1f" if "speed" in key else ".0f")
+            cells.append(f"<td>{r[f'paper_{key}']:{fmt}}</td><td><b>{r[f'ours_{key}']:{fmt}}</b></td>"
+                         f"<td>{r[f'reldiff_{key}']:+.1%}</td>")
+        body.append("<tr>" + "".join(cells) + "</tr>")
+    return ('<table class="table1"><thead><tr><th rowspan="2">algorithm</th><th rowspan="2">case</th>'
+            f"{head}</tr><tr>{sub}</tr></thead><tbody>{''.join(body)}</tbody></table>")
+
+
 def write_table1(out: str | Path, rows: list[dict], solutions: dict[tuple[str, int], Solution]) -> list[Path]:
     """Write ``table1.csv``, ``table1.json`` and ``trajectories/<algorithm>-case<k>.npz`` (q, v, a)."""
     out = Path(out)

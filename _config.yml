@@ -1,0 +1,46 @@
+# Jupyter Book v1 configuration (jupyter-book >= 1, < 2: Sphinx + myst-nb)
+title: "ueejam: energy-efficient UAV trajectories under jamming"
+author: the ueejam developers
+copyright: "2026"
+only_build_toc_files: true
+exclude_patterns: [_build, "**.ipynb_checkpoints", README.md, test-artifacts, table1-out, .github, .pytest_cache,
+                   .hypothesis, tests, ueejam, "*.egg-info"]
+
+execute:
+  # Notebooks run in the build and are cached by jupyter-cache: a notebook runs again only
+  # when its code changes (clear the cache with `jupyter-book clean --all .`).
+  execute_notebooks: cache
+  # the slowest notebook, Figure 5 at full size, takes about 5 minutes on 2 cores
+  timeout: 1800
+  allow_errors: false
+  # run each notebook in a temporary directory, so the files it writes stay out of the tree
+  run_in_temp: true
+  stderr_output: remove-warn
+  exclude_patterns: []
+
+html:
+  use_issues_button: false
+  use_repository_button: false
+  use_edit_page_button: false
+  use_download_button: true
+  home_page_in_navbar: true
+
+launch_buttons:
+  notebook_interface: jupyterlab
+  binderhub_url: ""
+  colab_url: ""
+  thebe: false
+
+parse:
+  myst_enable_extensions:
+    - dollarmath
+    - amsmath
+    - colon_fence
+    - deflist
+
+sphinx:
+  config:
+    nb_execution_raise_on_error: true
+    nb_execution_show_tb: true
+    html_show_copyright: false
+    suppress_warnings: ["mystnb.unknown_mime_type"]

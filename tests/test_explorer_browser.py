@@ -1,0 +1,141 @@
+"""The classroom explorer served by Voila and driven in headless Chromium.
+
+Voila runs notebooks/explorer.ipynb on a loopback port; the page must render its widgets
+with every request to another host aborted (Voila serves the widget JavaScript itself).
+The test changes T in the slider's text box, waits for the new figure and metrics, and
+checks the EE on the page against ``ueejam.solve``: the explorer's first result is the
+cold solve, and after the change it is the warm-started call the explorer records
+(``ueejam.solve(..., start=ueejam.resample(previous...))``), repeated here; that result
+is also within 2% of a cold solve of the new scenario. A screenshot goes to
+test-artifacts/explorer.png.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import nbformat
+import pytest
+
+import ueejam
+from browser_support import chromium_page, free_port, require_chromium, wait_for_port
+from ueejam.widgets import EE_LABEL, TABLE1_LABEL
+
+pytestmark = pytest.mark.browser
+
+ROOT = Path(__file__).resolve().parents[1]
+NOTEBOOK = ROOT / "notebooks" / "explorer.ipynb"
+SCREENSHOT = ROOT / "test-artifacts" / "explorer.png"
+PAGE_TIMEOUT_MS = 180_000  # kernel start, imports and the first cold solve
+SOLVE_TIMEOUT_MS = 120_000
+MAX_EE_ROW = ".ueejam-metrics tr[data-algorithm='max-ee']"
+
+
+def notebook_parameters() -> dict:
+    """The values of the notebook's ``parameters`` cell (what Voila runs with)."""
+    nb = nbformat.read(NOTEBOOK, as_version=4)
+    cell = next(c for c in nb.cells if "parameters" in c.metadata.get("tags", []))
+    values: dict = {}
+    exec(cell.source, {}, values)
+    return values
+
+
+@pytest.fixture(scope="module")
+def voila_url(tmp_path_factory):
+    require_chromium()  # skip (or fail in CI) before starting a server nobody will visit
+    port = free_port()
+    log_path = tmp_path_factory.mktemp("voila") / "voila.log"
+    env = {**os.environ, "JUPYTER_PLATFORM_DIRS": "1"}
+    with open(log_path, "w") as log:
+        proc = subprocess.Popen([sys.executable, "-m", "voila", str(NOTEBOOK), "--no-browser", f"--port={port}",
+                                 "--Voila.ip=127.0.0.1"], cwd=ROOT, env=env, stdout=log, stderr=subprocess.STDOUT)
+    try:
+        try:
+            wait_for_port(port, timeout=60, alive=lambda: proc.poll() is None)
+        except (RuntimeError, TimeoutError) as exc:
+            pytest.fail(f"voila did not start: {exc}\n{log_path.read_text()}")
+        yield f"http://127.0.0.1:{port}/"
+    finally:
+        proc.terminate()  # voila shuts its kernels down on SIGTERM
+        try:
+            proc.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait(timeout=30)
+
+
+def set_slider_text(page, selector: str, value: float) -> None:
+    """Type a value into an ipywidgets slider's editable readout and press Enter."""
+    readout = page.locator(f"{selector} .widget-readout")
+    readout.click()
+    page.keyboard.press("Control+A")
+    page.keyboard.type(f"{value:g}")
+    page.keyboard.press("Enter")
+
+
+def wait_for_state(page, state: str, after_generation: int) -> int:
+    """Wait until the status line is in ``state`` for a request newer than ``after_generation``."""
+    page.wait_for_function(
+        """([state, gen]) => {
+            const el = document.querySelector('.ueejam-status .ueejam-state');
+            return el && el.dataset.state === state && Number(el.dataset.generation) > gen;
+        }""", arg=[state, after_generation], timeout=SOLVE_TIMEOUT_MS)
+    return int(page.get_attribute(".ueejam-status .ueejam-state", "data-generation"))
+
+
+def wait_for_figure(page, not_src: str | None = None) -> str:
+    """Wait until the explorer's figure has loaded (and differs from ``not_src``); returns its src."""
+    page.wait_for_function(
+        """notSrc => {
+            const img = document.querySelector('.ueejam-figure');
+            return img && img.complete && img.naturalWidth > 0 && img.src !== notSrc;
+        }""", arg=not_src, timeout=SOLVE_TIMEOUT_MS)
+    return page.get_attribute(".ueejam-figure", "src")
+
+
+def page_ee(page) -> float:
+    return float(page.get_attribute(MAX_EE_ROW, "data-ee"))
+
+
+def test_explorer_in_chromium(voila_url, tmp_path):
+    params = notebook_parameters()
+    s0 = ueejam.Scenario(T=params["T"], dt=params["dt"])
+    T1 = params["T"] + 10
+    s1 = s0.replace(T=T1)
+    with chromium_page(tmp_path, height=1700) as page:
+        page.goto(voila_url, timeout=PAGE_TIMEOUT_MS)
+        generation = wait_for_state(page, "ready", 0)
+        metrics_text = page.inner_text(".ueejam-metrics")
+        assert EE_LABEL in metrics_text and TABLE1_LABEL in metrics_text
+        figure0, ee0 = wait_for_figure(page), page_ee(page)
+
+        bench0 = [ueejam.solve(s0, alg) for alg in ("max-throughput", "max-ee-no-jamming")]
+        cold0 = ueejam.solve(s0, "max-ee", benchmarks=bench0)
+        assert ee0 == pytest.approx(cold0.metrics.ee_kbit_per_j, rel=1e-6)
+        assert f"{ee0:.4f}" in page.inner_text(MAX_EE_ROW)
+        assert page.locator(".jp-RenderedImage img").count() == 1  # the notebook's static figure of the default
+
+        set_slider_text(page, ".ueejam-T", T1)
+        generation = wait_for_state(page, "ready", generation)
+        figure1 = wait_for_figure(page, not_src=figure0)
+        assert f"T = {T1:g} s" in page.inner_text(".ueejam-status")
+        ee1 = page_ee(page)
+        assert ee1 != ee0
+        SCREENSHOT.parent.mkdir(exist_ok=True)
+        page.screenshot(path=str(SCREENSHOT), full_page=True)
+
+        bench1 = [ueejam.solve(s1, b.algorithm, start=ueejam.resample(b.trajectory, s0, s1)) for b in bench0]
+        warm1 = ueejam.solve(s1, "max-ee", start=ueejam.resample(cold0.trajectory, s0, s1), benchmarks=bench1)
+        assert ee1 == pytest.approx(warm1.metrics.ee_kbit_per_j, rel=1e-6)
+        assert ee1 == pytest.approx(ueejam.solve(s1, "max-ee").metrics.ee_kbit_per_j, rel=0.02)
+
+        set_slider_text(page, ".ueejam-T", 6)
+        wait_for_state(page, "error", generation)
+        assert "T is too short" in page.inner_text(".ueejam-status")
+        assert page.get_attribute(".ueejam-figure", "src") == figure1 and page_ee(page) == ee1
+        assert "Traceback" not in page.inner_text("body")
+        scripts = [u for u in page.blocked_requests if u.split("?")[0].endswith(".js")]
+        assert not scripts, f"the page wanted scripts from the network: {scripts}"

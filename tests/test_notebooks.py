@@ -1,0 +1,203 @@
+"""Papermill runs of every notebook of the book, with assertions on what each computed.
+
+The notebooks run once per session (fixture ``executed``), each in a fresh kernel and its
+own directory, with the Table I runs at full fidelity shared through the session's result
+cache. The book test (test_book.py) builds the book from these executed notebooks.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from notebook_support import NOTEBOOKS, assert_image_file, glued, html_outputs, images, run_notebook
+
+#: Parameters for the test runs (the book runs the defaults). Figure 5 runs with fewer
+#: random placements and a shorter grid; everything else at full fidelity.
+PARAMETERS = {
+    "figure5": dict(draws=3, M_grid=[1, 3, 5], T_grid=[100.0, 200.0, 300.0]),
+    "modelling-choices": dict(scs_iterations=2000),
+}
+ALL = sorted(p.stem for p in NOTEBOOKS.glob("*.ipynb"))
+
+pytestmark = pytest.mark.notebook
+
+
+@pytest.fixture(scope="session")
+def executed(tmp_path_factory, shared_cache):
+    """name -> (executed notebook, its working directory), run on first use."""
+    root = tmp_path_factory.mktemp("notebooks")
+    done = {}
+
+    def get(name: str):
+        if name not in done:
+            workdir = root / name
+            done[name] = (run_notebook(NOTEBOOKS / f"{name}.ipynb", workdir, PARAMETERS.get(name)), workdir)
+        return done[name]
+
+    get.root = root
+    return get
+
+
+def test_every_notebook_has_a_parameters_cell_and_no_outputs():
+    import nbformat
+
+    assert len(ALL) >= 12, ALL
+    for name in ALL:
+        nb = nbformat.read(NOTEBOOKS / f"{name}.ipynb", as_version=4)
+        tagged = [c for c in nb.cells if "parameters" in c.get("metadata", {}).get("tags", [])]
+        assert len(tagged) == 1, f"{name}: needs exactly one cell tagged 'parameters'"
+        for c in nb.cells:
+            if c.cell_type == "code":
+                assert not c.get("outputs") and c.get("execution_count") is None, f"{name} is committed with outputs"
+
+
+def test_system_model(executed):
+    nb, _ = executed("system-model")
+    g = glued(nb)
+    assert g["noise_dbm"] == pytest.approx(-119.0, abs=1e-6)
+    assert g["sinr_above_db"] == pytest.approx(20.0, abs=0.1)  # above s with the jammer at (0, 0)
+    assert g["se_above"] == pytest.approx(6.65, abs=0.01)
+    assert g["v_best"] == pytest.approx(30.0, abs=0.1) and g["p_best"] == pytest.approx(100.0, abs=0.1)
+    assert g["p_vmin"] == pytest.approx(750.0 + 9.26e-4 * 27, rel=1e-6)
+    assert g["ee_over_source"] > 10 * g["ee_straight"]
+    assert len(images(nb)) >= 3 and all(im.std() > 0.01 for im in images(nb))
+
+
+def test_slack_variables_are_tight_at_the_converged_solution(executed):
+    g = glued(executed("slack-variables")[0])
+    assert g["slack_gap_max"] < 1e-3  # every slack equals what it stands for, within 0.1 %
+    assert g["slack_first_tau_gap"] > 0.1  # but not after one solve far from the expansion point
+    assert g["fixed_point_move_m"] < 20.0
+
+
+def test_taylor_bounds(executed):
+    nb, _ = executed("taylor-bounds")
+    g = glued(nb)
+    assert g["lemma1_min_gap"] >= -1e-9 and g["lemma1_gap_at_f"] < 1e-9
+    assert g["speed_bound_overlap"] == 0
+    assert g["H_sq"] == 1e4
+    assert g["h2_ee_printed_case4"] < g["h2_ee_with_case4"]  # the printed (335) costs EE where a jammer is near
+    assert abs(g["h2_effect_case1"]) < abs(g["h2_effect_case4"])
+    assert len(images(nb)) >= 4
+
+
+def test_dinkelbach(executed):
+    g = glued(executed("dinkelbach")[0])
+    assert g["dk_F_decreasing"] == "True" and g["dk_F_convex"] == "True"
+    assert g["dk_last_F"] <= 10.0 and g["dk_inner"] >= 2
+    assert g["dk_lambda_star"] > g["dk_lambda0"] and g["dk_first_F"] > 0
+    assert g["dk_ratio_gap"] < 1e-6
+
+
+def test_algorithm1(executed):
+    nb, _ = executed("algorithm1")
+    g = glued(nb)
+    assert g["a1_monotone"] == "True"
+    assert g["a1_ee"] >= 5.98  # the paper's Max EE, case 1
+    assert g["fast_ee"] >= g["a1_ee"] * (1 - 0.005) and g["fast_solves"] < g["a1_solves"]
+    anim = [h for h in html_outputs(nb) if "anim" in h and 'type="range"' in h]
+    assert anim, "the animation (to_jshtml) with its controls is missing"
+    assert anim[0].count("data:image/png;base64") >= g["a1_outer"]  # one frame per iterate, embedded
+
+
+def test_figure1(executed):
+    nb, workdir = executed("figure1")
+    assert glued(nb)["fig1_M"] == 3
+    assert_image_file(workdir / "figure1.png")
+
+
+def test_figures_2_and_3_and_the_claims_of_section_iv(executed):
+    nb, workdir = executed("figures2-3")
+    g = glued(nb)
+    for k, T in ((1, 150.0), (2, 200.0)):
+        # Max Throughput hovers near s at about v_min, arriving and leaving symmetrically
+        assert g[f"thr_hover_speed_{k}"] == pytest.approx(3.0, abs=0.5)
+        assert g[f"thr_time_near_{k}"] > 0.75 * T
+        assert g[f"thr_arrive_{k}"] == pytest.approx(g[f"thr_leave_gap_{k}"], abs=1.0)
+        # the EE designs fly at 20-40 m/s
+        assert g[f"ee_share_20_40_{k}"] >= 70 and g[f"nj_share_20_40_{k}"] >= 90
+        assert 20 <= g[f"ee_median_speed_{k}"] <= 40 and 20 <= g[f"nj_median_speed_{k}"] <= 40
+        # Max EE stays closer to the source than Max EE without jamming
+        assert g[f"ee_dist_{k}"] < g[f"nj_dist_{k}"]
+    assert_image_file(workdir / "figure2.png")
+    assert_image_file(workdir / "figure3.png")
+
+
+def test_figure4(executed):
+    nb, workdir = executed("figure4")
+    g = glued(nb)
+    assert g["ee_mean_x_4"] < g["ee_mean_x_3"] < g["ee_mean_x_2"]  # jammers on the right push Max EE left
+    assert g["nj_same_q"] < 1e-9  # Max EE without jamming: one design for cases 2-4
+    assert g["thr_dist_3"] < g["nj_dist_3"]
+    assert_image_file(workdir / "figure4.png")
+
+
+def test_table1_matches_the_paper(executed):
+    nb, workdir = executed("table1")
+    g = glued(nb)
+    assert g["t1_failures"] == 0
+    rows = json.loads((workdir / "table1-out" / "table1.json").read_text())
+    assert len(rows) == 12
+    for r in rows:
+        name = f"{r['algorithm']} case {r['case']}"
+        assert abs(r["reldiff_sum_throughput_kbit"]) <= 0.10, name
+        assert abs(r["reldiff_energy_j"]) <= 0.20, name
+        assert abs(r["reldiff_average_speed_m_s"]) <= 0.15, name
+        assert r["max_residual"] <= 1e-6, name
+        if r["algorithm"] == "max-ee":
+            assert r["ours_energy_efficiency_kbit_per_j"] >= r["paper_energy_efficiency_kbit_per_j"], name
+    by = {(r["algorithm"], r["case"]): r for r in rows}
+    for k in (1, 2, 3, 4):
+        ee = [by[(a, k)]["ours_energy_efficiency_kbit_per_j"] for a in ("max-ee", "max-ee-no-jamming", "max-throughput")]
+        assert ee[0] > ee[1] > ee[2]
+    energies = [by[("max-ee-no-jamming", k)]["ours_energy_j"] for k in (2, 3, 4)]
+    assert max(energies) - min(energies) <= 1e-9 * energies[0]
+    assert g["t1_ee2_energy_efficiency_kbit_per_j"] == pytest.approx(by[("max-ee", 2)]["ours_energy_efficiency_kbit_per_j"])
+    html = "".join(html_outputs(nb))
+    assert f"{by[('max-ee', 2)]['ours_energy_efficiency_kbit_per_j']:.2f}" in html and "6.34" in html
+
+
+def test_figure5_and_its_claims(executed):
+    nb, workdir = executed("figure5")
+    g = glued(nb)
+    assert g["f5_failed"] == 0
+    assert g["f5_best_mean"] == "True" and g["f5_best_runs"] == "True"  # Max EE best everywhere
+    assert g["f5_drop_ee"] > g["f5_drop_thr"] > 0  # Max Throughput's EE falls slower with M (absolute)
+    assert g["f5_reldrop_nj"] > g["f5_reldrop_ee"]  # without jamming falls faster (relative)
+    assert g["f5_ee_increasing_T"] == "True"
+    for alg in ("nj", "thr"):
+        assert g[f"f5_gapstep_last_{alg}"] < g[f"f5_gapstep_first_{alg}"]  # the gap settles as T grows
+    assert_image_file(workdir / "figure5.png")
+
+
+def test_modelling_choices(executed):
+    g = glued(executed("modelling-choices")[0])
+    assert g["n1_with_dt"] > g["n1_best"] > g["n1_per_slot"]  # Table I sums R[n], not dt R[n]
+    assert g["n1_ee_fine"] / g["n1_ee_coarse"] == pytest.approx(4.0, rel=0.1)  # Table I's EE scales as 1/dt
+    assert g["n1_phys_fine"] == pytest.approx(g["n1_phys_coarse"], rel=0.05)
+    assert g["n3_free_dk"] < -1000 and g["n3_free_v1"] > g["n3_free_vN"] and g["n3_free_ee"] > g["n3_fixed_ee"]
+    assert abs(g["n3_fixed_dk"]) < 1.0
+    assert g["n4_printed"] < 1e-6 and g["n4_other"] > 0.5
+    for k in (2, 3):
+        assert g[f"n5_case{k}_default"] >= max(g[f"n5_case{k}_straight"], g[f"n5_case{k}_over-source"]) * (1 - 1e-9)
+    assert g["n6_energy_spread"] <= 1e-6
+    assert g["n7_ours_bad"] == 0 and g["n7_subproblems"] > 20
+
+
+def test_a_notebook_that_raises_fails_with_the_cells_error(tmp_path):
+    import nbformat
+
+    nb = nbformat.read(NOTEBOOKS / "figure1.ipynb", as_version=4)
+    nb.cells.insert(3, nbformat.v4.new_code_cell("raise RuntimeError('broken on purpose')"))
+    broken = tmp_path / "broken.ipynb"
+    nbformat.write(nb, broken)
+    with pytest.raises(pytest.fail.Exception, match=r"broken.ipynb: cell \d+ raised RuntimeError: broken on purpose"):
+        run_notebook(broken, tmp_path / "run")
+
+
+def test_explorer_notebook_runs(executed):
+    nb, _ = executed("explorer")
+    assert images(nb), "the explorer notebook shows the default result as a figure in the static book"

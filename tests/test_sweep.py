@@ -1,0 +1,84 @@
+"""Sweeps: random jammers, a process pool, a real dask.distributed cluster, the cache, failures."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import ueejam
+from ueejam.cache import ResultCache
+
+
+def test_random_jammers_in_the_square_and_reproducible():
+    a = ueejam.random_jammers(200, np.random.default_rng(7))
+    xy = np.array(a)
+    assert xy.shape == (200, 2)
+    assert xy[:, 0].min() >= -500 and xy[:, 0].max() <= 500 and xy[:, 1].min() >= 0 and xy[:, 1].max() <= 1000
+    assert xy[:, 0].std() > 200 and xy[:, 1].std() > 200  # spread over the square, not a corner
+    assert ueejam.random_jammers(200, 7) == a
+    assert ueejam.random_jammers(0, 1) == ()
+    with pytest.raises(ValueError, match=r"M must be an integer >= 0, got -1"):
+        ueejam.random_jammers(-1)
+
+
+def _scenarios():
+    return [({"draw": d}, ueejam.Scenario(T=40.0, dt=1.0, jammers=ueejam.random_jammers(2, (5, d)))) for d in range(2)]
+
+
+KEYS = ("energy_efficiency_kbit_per_j", "energy_j", "sum_throughput_kbit")
+
+
+@pytest.fixture(scope="module")
+def local_rows(tmp_path_factory):
+    return ueejam.sweep(_scenarios(), jobs=2, cache=tmp_path_factory.mktemp("local"), progress=False)
+
+
+def test_sweep_returns_a_tidy_table(local_rows):
+    assert len(local_rows) == 6
+    assert {r["algorithm"] for r in local_rows} == set(ueejam.ALGORITHMS)
+    for r in local_rows:
+        assert r["status"] == "optimal" and r["M"] == 2 and r["T"] == 40.0 and r["draw"] in (0, 1)
+        assert r["max_residual"] < 1e-6 and r["solves"] > 0
+    for d in (0, 1):
+        ee = {r["algorithm"]: r["energy_efficiency_kbit_per_j"] for r in local_rows if r["draw"] == d}
+        assert ee["max-ee"] >= max(ee["max-throughput"], ee["max-ee-no-jamming"])
+
+
+def test_sweep_on_a_dask_cluster_matches_the_local_run(local_rows, tmp_path):
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                                  dashboard_address=None) as cluster, distributed.Client(cluster) as client:
+        assert all(w.startswith("tcp://127.0.0.1:") for w in client.scheduler_info()["workers"])
+        rows = ueejam.sweep(_scenarios(), executor=client.get_executor(), cache=tmp_path, progress=False)
+    assert len(rows) == len(local_rows)
+    for a, b in zip(local_rows, rows):
+        assert (a["draw"], a["algorithm"], b["status"]) == (b["draw"], b["algorithm"], "optimal")
+        for key in KEYS:
+            assert b[key] == pytest.approx(a[key], rel=1e-9)
+
+
+def test_an_interrupted_sweep_resumes_from_the_cache(tmp_path):
+    cache = ResultCache(tmp_path)
+    scen = _scenarios()
+    first = ueejam.sweep(scen[:1], ["max-throughput"], jobs=1, cache=cache, progress=False)
+    assert cache.is_cached(scen[0][1], "max-throughput") and not cache.is_cached(scen[1][1], "max-throughput")
+    again = ueejam.sweep(scen, ["max-throughput"], jobs=1, cache=cache, progress=False)
+    assert again[0]["energy_j"] == first[0]["energy_j"]
+    assert all(cache.is_cached(s, "max-throughput") for _, s in scen)
+
+
+def test_a_failed_run_is_a_row_with_its_status(tmp_path):
+    rows = ueejam.sweep(_scenarios()[:1], ["max-throughput"], jobs=1, cache=tmp_path, progress=False,
+                        solver_options={"max_iter": 1})
+    (r,) = rows
+    assert r["status"] == "solver: user_limit" and "not 'optimal'" in r["message"]
+    assert math.isnan(r["energy_j"]) and r["converged"] is False
+
+
+def test_sweep_rejects_bad_input(tmp_path):
+    with pytest.raises(ValueError, match=r"unknown algorithm 'fastest'"):
+        ueejam.sweep(_scenarios(), ["fastest"], cache=tmp_path, progress=False)
+    with pytest.raises(ValueError, match=r"scenarios must be Scenario objects or \(params, Scenario\) pairs"):
+        ueejam.sweep([({"a": 1}, "case 1")], cache=tmp_path, progress=False)
