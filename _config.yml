@@ -39,7 +39,10 @@ parse:
     - deflist
 
 sphinx:
+  local_extensions:
+    offline_mathjax: book/_ext  # MathJax from the book itself, not a CDN
   config:
+    nb_ipywidgets_js: {}  # the static book shows figures, not live widgets: load no widget JS
     nb_execution_raise_on_error: true
     nb_execution_show_tb: true
     html_show_copyright: false

@@ -39,3 +39,20 @@ def shared_cache(tmp_path_factory):
     path = os.environ.get("UEEJAM_TEST_CACHE") or str(tmp_path_factory.mktemp("ueejam-cache"))
     os.environ["UEEJAM_CACHE_DIR"] = path
     return path
+
+
+@pytest.fixture(scope="session")
+def executed(tmp_path_factory, shared_cache):
+    """name -> (executed notebook, its working directory); each notebook runs on first use."""
+    from notebook_support import NOTEBOOKS, PARAMETERS, run_notebook
+
+    root = tmp_path_factory.mktemp("notebooks")
+    done = {}
+
+    def get(name: str):
+        if name not in done:
+            workdir = root / name
+            done[name] = (run_notebook(NOTEBOOKS / f"{name}.ipynb", workdir, PARAMETERS.get(name)), workdir)
+        return done[name]
+
+    return get

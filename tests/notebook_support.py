@@ -20,6 +20,9 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = ROOT / "notebooks"
 GLUE_MIME = "application/papermill.record/text/plain"
+ALL = sorted(p.stem for p in NOTEBOOKS.glob("*.ipynb"))
+#: Parameters of the test runs; every other notebook runs with the book's own.
+PARAMETERS = {"modelling-choices": dict(scs_iterations=2000)}
 
 
 def run_notebook(path: Path, workdir: Path, parameters: dict | None = None, timeout: int = 1800):

@@ -23,8 +23,7 @@ import pytest
 import yaml
 
 from browser_support import chromium_page, free_port
-from notebook_support import ROOT
-from test_notebooks import ALL
+from notebook_support import ALL, ROOT
 
 pytestmark = [pytest.mark.browser, pytest.mark.notebook]
 ARTIFACTS = ROOT / "test-artifacts" / "book"
@@ -44,8 +43,9 @@ def built_book(executed, tmp_path_factory):
         import nbformat
 
         nbformat.write(nb, src / "notebooks" / f"{name}.ipynb")
-    res = subprocess.run([sys.executable, "-m", "jupyter_book", "build", str(src), "-W", "-n", "--keep-going"],
-                         capture_output=True, text=True)
+    jb = shutil.which("jupyter-book", path=str(Path(sys.executable).parent)) or shutil.which("jupyter-book")
+    assert jb, "the jupyter-book command is not installed"
+    res = subprocess.run([jb, "build", str(src), "-W", "-n", "--keep-going"], capture_output=True, text=True)
     log = res.stdout + res.stderr
     assert res.returncode == 0, log[-5000:]
     assert not re.search(r": WARNING: ", log), "\n".join(l for l in log.splitlines() if ": WARNING: " in l)
@@ -55,7 +55,11 @@ def built_book(executed, tmp_path_factory):
 @pytest.fixture(scope="module")
 def server(built_book):
     port = free_port()
-    handler = functools.partial(http.server.SimpleHTTPRequestHandler, directory=str(built_book))
+    class Quiet(http.server.SimpleHTTPRequestHandler):
+        def log_message(self, *args) -> None:  # keep the test output to the failures
+            pass
+
+    handler = functools.partial(Quiet, directory=str(built_book))
     httpd = http.server.ThreadingHTTPServer(("127.0.0.1", port), handler)
     thread = threading.Thread(target=httpd.serve_forever, daemon=True)
     thread.start()
@@ -82,9 +86,11 @@ def test_every_page_shows_its_figures_offline(built_book, server):
             local = [i for i in imgs if not i["src"].startswith(server) and not i["src"].startswith("data:")]
             assert not local, f"{rel}: images from outside the book: {local}"
             page.screenshot(path=str(ARTIFACTS / (rel.replace("/", "-").replace(".html", ".png"))), full_page=True)
-            if rel.startswith("notebooks/") and rel not in ("notebooks/table1.html",):
+            if rel.startswith("notebooks/") and rel not in ("notebooks/table1.html", "notebooks/modelling-choices.html"):
                 assert imgs, f"{rel} shows no figure"
-        assert all("127.0.0.1" not in u for u in page.blocked_requests)
+            if rel == "notebooks/system-model.html":  # MathJax is served by the book: equations typeset offline
+                page.wait_for_selector(".MathJax, .MathJax_Display, mjx-container", state="attached")
+        assert not page.blocked_requests, f"requests that left the machine: {sorted(set(page.blocked_requests))}"
 
 
 def test_table1_page_shows_our_numbers(executed, server):

@@ -341,42 +341,39 @@ def solve(scenario: Scenario, algorithm: str = "max-ee", *, start="auto", strate
     # only the EE designs, which turn on circles of 100 m and more, take the coarse stage.
     two_stage = (strategy == "fast" and kind == "ee" and coarse_dt > scenario.dt and round(coarse_n) >= 2
                  and abs(coarse_n - round(coarse_n)) < 1e-9)
+    coarse = design.replace(dt=coarse_dt) if two_stage else None
     runs: list[tuple[str, _Run]] = []
+
+    def refine(label: str, c_run: _Run) -> None:  # the fine stage of "fast", from a coarse result
+        run = _sca(design, kind, resample(c_run.traj, coarse, design), **sca)
+        runs.append((label, _Run(run.traj, c_run.history + run.history, run.converged)))
 
     def run_from(spec) -> None:
         if isinstance(spec, Trajectory):
             runs.append((spec.label, _Run(spec, (), True)))  # a given start is itself a candidate
-            run = _sca(design, kind, spec, **sca)
-            runs.append((spec.label, run))
+            runs.append((spec.label, _sca(design, kind, spec, **sca)))
         elif two_stage:
-            coarse = design.replace(dt=coarse_dt)
             c_start = spec(coarse)
-            c_run = _sca(coarse, kind, c_start, **sca)
-            run = _sca(design, kind, resample(c_run.traj, coarse, design), **sca)
-            runs.append((c_start.label, _Run(run.traj, c_run.history + run.history, run.converged)))
+            refine(c_start.label, _sca(coarse, kind, c_start, **sca))
         else:
             traj = spec(design)
             runs.append((traj.label, _sca(design, kind, traj, **sca)))
 
     if isinstance(start, str) and start == "auto":
         builders = [over_source, straight_line] if kind == "throughput" else [straight_line, over_source]
-        stage = design.replace(dt=coarse_dt) if two_stage else design
         starts, reasons = [], []
         for make in builders:
             try:
-                starts.append(make(stage))
+                starts.append(make(coarse or design))
             except ValueError as exc:  # this start does not exist here; say why if none does
                 reasons.append(str(exc))
             if kind == "throughput" and starts:
                 break
         if not starts:
             raise ValueError("no starting point exists for this scenario: " + "; ".join(reasons))
-        if two_stage:
-            # converge every start on the coarse slots, and refine only the best of them
-            coarse_runs = [(t.label, _sca(stage, kind, t, **sca)) for t in starts]
-            label, c_run = max(coarse_runs, key=lambda lr: _objective_of(stage, kind, lr[1].traj))
-            run = _sca(design, kind, resample(c_run.traj, stage, design), **sca)
-            runs.append((label, _Run(run.traj, c_run.history + run.history, run.converged)))
+        if two_stage:  # converge every start on the coarse slots, and refine only the best of them
+            coarse_runs = [(t.label, _sca(coarse, kind, t, **sca)) for t in starts]
+            refine(*max(coarse_runs, key=lambda lr: _objective_of(coarse, kind, lr[1].traj)))
         else:
             for t in starts:
                 runs.append((t.label, _sca(design, kind, t, **sca)))

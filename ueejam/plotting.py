@@ -7,6 +7,7 @@ notebooks and the classroom explorer compose them freely.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping, Sequence
 
 import matplotlib.pyplot as plt
@@ -145,14 +146,36 @@ def plot_power_curve(scenario: Scenario, ax=None, speeds: np.ndarray | None = No
     return ax
 
 
+#: Matplotlib's animation buttons use Font Awesome 4 icons from a CDN; these glyphs (in the
+#: common DejaVu fonts) need nothing.
+_BUTTON_GLYPHS = {
+    "fa fa-minus": "&minus;", "fa fa-plus": "+", "fa fa-pause": "&#x275A;&#x275A;",
+    "fa fa-fast-backward": "|&#x25C0;&#x25C0;", "fa fa-fast-forward": "&#x25B6;&#x25B6;|",
+    "fa fa-step-backward": "|&#x25C0;", "fa fa-step-forward": "&#x25B6;|",
+    "fa fa-play": "&#x25B6;", "fa fa-play fa-flip-horizontal": "&#x25C0;",
+}
+
+
+def animation_html(anim: animation.Animation) -> str:
+    """The animation as self-contained HTML (``to_jshtml``) that needs no network at all.
+
+    The frames are embedded as PNG data; the stylesheet link to a CDN that matplotlib adds
+    for its button icons is removed and the icons are replaced by Unicode glyphs.
+    """
+    html = re.sub(r'<link rel="stylesheet"\s+href="https?://[^"]*font-awesome[^"]*">', "", anim.to_jshtml())
+    for icon, glyph in _BUTTON_GLYPHS.items():
+        html = html.replace(f'<i class="{icon}"></i>', glyph)
+    return html
+
+
 def animate_iterations(scenario: Scenario, trajectories: Sequence[np.ndarray], labels: Sequence[str] | None = None,
                        interval: int = 500) -> animation.FuncAnimation:
     """An animation of the trajectory as SCA iterates (one frame per iterate).
 
-    Call ``.to_jshtml()`` on the result for an animation that plays in static HTML
-    without network access.
+    :func:`animation_html` turns it into HTML that plays in a static page without
+    network access.
     """
-    fig, ax = plt.subplots(figsize=(5.5, 5))
+    fig, ax = plt.subplots(figsize=(5.5, 6))
     plot_nodes(scenario, ax, legend=False)
     ax.set_aspect("equal", adjustable="box")
     allq = np.vstack(trajectories)
@@ -163,7 +186,8 @@ def animate_iterations(scenario: Scenario, trajectories: Sequence[np.ndarray], l
     (ghost,) = ax.plot([], [], color="tab:gray", lw=0.8, alpha=0.5, label="previous iterate")
     (line,) = ax.plot([], [], color="tab:red", lw=1.8, label="current iterate")
     title = ax.set_title("")
-    ax.legend(loc="lower center", fontsize="small")
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=3, fontsize="small")
+    fig.tight_layout()
 
     def frame(k: int):
         q = trajectories[k]

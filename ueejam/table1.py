@@ -153,8 +153,12 @@ def table1_html(rows: list[dict]) -> str:
             cells.append(f"<td>{r[f'paper_{key}']:{fmt}}</td><td><b>{r[f'ours_{key}']:{fmt}}</b></td>"
                          f"<td>{r[f'reldiff_{key}']:+.1%}</td>")
         body.append("<tr>" + "".join(cells) + "</tr>")
-    return ('<table class="table1"><thead><tr><th rowspan="2">algorithm</th><th rowspan="2">case</th>'
-            f"{head}</tr><tr>{sub}</tr></thead><tbody>{''.join(body)}</tbody></table>")
+    style = ("<style>table.table1 {font-size: 0.8em; border-collapse: collapse}"
+             " table.table1 td, table.table1 th {padding: 2px 5px; text-align: right; white-space: nowrap}"
+             " table.table1 td:first-child {text-align: left}"
+             " table.table1 tbody tr:nth-child(4n+1) td {border-top: 1px solid #ccc}</style>")
+    return (f'{style}<div style="overflow-x: auto"><table class="table1"><thead><tr><th rowspan="2">algorithm</th>'
+            f'<th rowspan="2">case</th>{head}</tr><tr>{sub}</tr></thead><tbody>{"".join(body)}</tbody></table></div>')
 
 
 def write_table1(out: str | Path, rows: list[dict], solutions: dict[tuple[str, int], Solution]) -> list[Path]:
