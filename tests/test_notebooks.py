@@ -147,6 +147,10 @@ def test_figure5_and_its_claims(executed):
     for alg in ("nj", "thr"):
         assert g[f"f5_gapstep_last_{alg}"] < g[f"f5_gapstep_first_{alg}"]  # the gap settles as T grows
     assert_image_file(workdir / "figure5.png")
+    import csv
+
+    rows = list(csv.DictReader(open(workdir / "figure5.csv")))
+    assert len(rows) == g["f5_runs"] and {r["status"] for r in rows} == {"optimal"}
 
 
 def test_modelling_choices(executed):

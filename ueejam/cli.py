@@ -136,6 +136,6 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         return args.func(args)
-    except (ValueError, OSError) as exc:
+    except (ValueError, OSError, RuntimeError) as exc:  # bad input, files, and solver failures (with status)
         print(f"error: {exc}", file=sys.stderr)
         return 2

@@ -160,17 +160,15 @@ class Metrics:
         return max(self.residuals.values())
 
     def summary(self) -> dict[str, float]:
-        """The scalar metrics as a plain dict (for tables and JSON)."""
-        return {
-            "average_speed_m_s": self.average_speed,
-            "sum_throughput_kbit": self.sum_throughput_kbit,
-            "throughput_bits": self.throughput_bits,
-            "energy_j": self.energy_j,
-            "energy_efficiency_kbit_per_j": self.energy_efficiency,
-            "ee_physical_kbit_per_j": self.ee_kbit_per_j,
-            "delta_k_j": self.delta_k_j,
-            "max_residual": self.max_residual,
-        }
+        """The scalar metrics as a plain dict with the keys :data:`SUMMARY_KEYS` (for tables and JSON)."""
+        values = (self.average_speed, self.sum_throughput_kbit, self.throughput_bits, self.energy_j,
+                  self.energy_efficiency, self.ee_kbit_per_j, self.delta_k_j, self.max_residual)
+        return dict(zip(SUMMARY_KEYS, values))
+
+
+#: The keys of :meth:`Metrics.summary`, with their units.
+SUMMARY_KEYS = ("average_speed_m_s", "sum_throughput_kbit", "throughput_bits", "energy_j",
+                "energy_efficiency_kbit_per_j", "ee_physical_kbit_per_j", "delta_k_j", "max_residual")
 
 
 def evaluate(scenario: Scenario, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> Metrics:

@@ -16,7 +16,6 @@ from __future__ import annotations
 import csv
 import os
 import tempfile
-import traceback
 from collections.abc import Iterable, Mapping, Sequence
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field
@@ -27,6 +26,7 @@ from tqdm.auto import tqdm
 
 from .algorithms import ALGORITHMS, Solution
 from .cache import ResultCache
+from .model import SUMMARY_KEYS
 from .scenario import JAMMER_SQUARE, Scenario
 from .subproblem import SolverError
 
@@ -65,8 +65,6 @@ def _run(cache_dir: str, task: Task, options: dict) -> tuple[Solution | None, st
         return None, f"solver: {exc.status}", str(exc)
     except ValueError as exc:
         return None, "invalid", str(exc)
-    except Exception as exc:  # noqa: BLE001 (report it in the table, with the traceback)
-        return None, f"error: {type(exc).__name__}", traceback.format_exc()
 
 
 def _computation(task: Task) -> tuple[Scenario, str]:
@@ -186,24 +184,20 @@ def sweep(scenarios: Iterable[Scenario] | Iterable[tuple[Mapping, Scenario]],
     return [_row(t, r) for t, r in zip(tasks, results)]
 
 
-_METRIC_KEYS = ("average_speed_m_s", "sum_throughput_kbit", "throughput_bits", "energy_j",
-                "energy_efficiency_kbit_per_j", "ee_physical_kbit_per_j", "delta_k_j", "max_residual")
-
-
 def _row(task: Task, result: tuple[Solution | None, str, str]) -> dict:
     sol, status, message = result
     s = task.scenario
     row = {**task.params, "algorithm": task.algorithm, "T": s.T, "M": s.M, "dt": s.dt, "status": status,
            "message": message}
     if sol is None:
-        row.update({k: float("nan") for k in _METRIC_KEYS}, solves=0, converged=False)
+        row.update({k: float("nan") for k in SUMMARY_KEYS}, solves=0, converged=False)
     else:
         row.update(sol.metrics.summary(), solves=sol.solves, converged=sol.converged)
     return row
 
 
 def write_csv(rows: Sequence[dict], path: str | Path) -> None:
-    """Write sweep rows as CSV (columns in first-seen order)."""
+    """Write table rows (sweep or Table I) as CSV, columns in first-seen order."""
     columns: list[str] = []
     for r in rows:
         columns += [k for k in r if k not in columns]

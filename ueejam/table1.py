@@ -17,7 +17,7 @@ import numpy as np
 
 from .algorithms import Solution
 from .scenario import paper_case
-from .sweep import Task, run_tasks
+from .sweep import Task, run_tasks, write_csv
 
 #: Options of :func:`ueejam.solve` for the Table I runs.
 TABLE1_OPTIONS = dict(start="straight")
@@ -166,10 +166,7 @@ def write_table1(out: str | Path, rows: list[dict], solutions: dict[tuple[str, i
     out = Path(out)
     (out / "trajectories").mkdir(parents=True, exist_ok=True)
     written = [out / "table1.csv", out / "table1.json"]
-    with open(written[0], "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    write_csv(rows, written[0])
     written[1].write_text(json.dumps(rows, indent=2, default=float))
     for (alg, k), sol in solutions.items():
         path = out / "trajectories" / f"{alg}-case{k}.npz"
