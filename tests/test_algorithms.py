@@ -122,3 +122,44 @@ def test_warm_start_from_a_solution(small, small_solutions):
     again = ueejam.solve(small, "max-ee", start=prev, guarantee=False)
     assert again.metrics.energy_efficiency >= prev.metrics.energy_efficiency * (1 - 1e-9)
     assert again.solves <= 3
+
+
+def test_the_printed_jammer_bound_runs_with_nested_dinkelbach(small_two_jammers):
+    """bound_height=False (eq. 335 as printed) is not tight at the expansion point: F can start negative."""
+    sol = ueejam.solve(small_two_jammers, "max-ee", strategy="algorithm1", start="straight", guarantee=False,
+                       bound_height=False)
+    assert sol.metrics.max_residual < 1e-6
+    assert sol.history[0].F[0] < 0  # the first Dinkelbach step sees lambda above what the bound allows
+    assert all(lam >= 0 for it in sol.history for lam in it.lam)
+
+
+def test_an_exhausted_inner_loop_is_not_converged(small):
+    sol = ueejam.solve(small, "max-ee", strategy="algorithm1", start="straight", guarantee=False, max_inner=1)
+    assert not sol.converged  # the first outer step cannot reach |F| <= eta in one solve
+    assert sol.metrics.max_residual < 1e-6
+
+
+def test_a_fixed_first_velocity_across_the_line(small):
+    s = small.replace(v_start=(0.0, 25.0))
+    line = ueejam.straight_line(s)
+    np.testing.assert_allclose(line.v[0], (0.0, 25.0), atol=1e-6)
+    sol = ueejam.solve(s, "max-ee", guarantee=False)
+    np.testing.assert_allclose(sol.v[0], (0.0, 25.0), atol=1e-5)
+    assert sol.metrics.max_residual < 1e-6
+
+
+def test_solve_options_are_canonical_and_checked():
+    a = ueejam.algorithms.solve_options("max-throughput", eta=10, guarantee=True)
+    b = ueejam.algorithms.solve_options("max-throughput")
+    assert a == b and "guarantee" not in a and isinstance(a["eta"], float)
+    assert ueejam.algorithms.solve_options("max-ee")["guarantee"] is True
+    with pytest.raises(ValueError, match=r"unknown option\(s\) mu_outer of ueejam.solve; allowed: start, strategy"):
+        ueejam.algorithms.solve_options("max-ee", mu_outer=1e-3)
+
+
+def test_benchmarks_must_be_both_and_only_with_the_guarantee(small, small_solutions):
+    with pytest.raises(ValueError, match=r"one max-throughput and one max-ee-no-jamming solution"):
+        ueejam.solve(small, "max-ee", benchmarks=[small_solutions["max-throughput"]])
+    with pytest.raises(ValueError, match=r"benchmarks are only used by the guarantee"):
+        ueejam.solve(small, "max-ee", guarantee=False, benchmarks=[small_solutions["max-throughput"],
+                                                                   small_solutions["max-ee-no-jamming"]])

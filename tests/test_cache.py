@@ -23,6 +23,7 @@ def test_second_call_loads_the_same_solution(tmp_path, small):
     np.testing.assert_array_equal(first.q, again.q)
     assert again.metrics.energy_efficiency == first.metrics.energy_efficiency
     assert not c.is_cached(small, "max-throughput", mu=1e-4)  # options are part of the key
+    assert c.is_cached(small, "max-throughput", eta=10, mu=1e-3, guarantee=True)  # ... in canonical form
 
 
 def test_a_code_change_is_a_new_key(tmp_path, small, monkeypatch):

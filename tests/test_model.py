@@ -53,13 +53,13 @@ def test_evaluate_matches_a_hand_computation():
     assert m.max_residual == pytest.approx(0.0, abs=1e-15)
 
 
-def test_table1_convention_is_physical_ee_over_dt(small_solutions):
-    m = small_solutions["max-ee"].metrics
-    assert m.energy_efficiency == pytest.approx(m.ee_kbit_per_j / 1.0)
-    s = ueejam.paper_case(1)
-    traj = ueejam.straight_line(s)
-    m = ueejam.evaluate(s, traj.q, traj.v, traj.a)
-    assert m.energy_efficiency == pytest.approx(m.ee_kbit_per_j / s.dt, rel=1e-12)
+def test_table1_convention_is_physical_ee_over_dt():
+    for dt in (0.5, 2.0):
+        s = ueejam.paper_case(1, dt=dt)
+        traj = ueejam.over_source(s)
+        m = ueejam.evaluate(s, traj.q, traj.v, traj.a)
+        assert m.energy_efficiency == pytest.approx(m.ee_kbit_per_j / dt, rel=1e-12)
+        assert m.throughput_bits == pytest.approx(dt * 1e3 * m.sum_throughput_kbit, rel=1e-12)
 
 
 def test_delta_k_uses_the_first_and_last_velocity():

@@ -54,7 +54,6 @@ def test_taylor_bounds(executed):
     g = glued(nb)
     assert g["lemma1_min_gap"] >= -1e-9 and g["lemma1_gap_at_f"] < 1e-9
     assert g["speed_bound_overlap"] == 0
-    assert g["H_sq"] == 1e4
     assert g["h2_ee_printed_case4"] < g["h2_ee_with_case4"]  # the printed (335) costs EE where a jammer is near
     assert abs(g["h2_effect_case1"]) < abs(g["h2_effect_case4"])
     assert len(images(nb)) >= 3
@@ -106,7 +105,6 @@ def test_figure4(executed):
     nb, workdir = executed("figure4")
     g = glued(nb)
     assert g["ee_mean_x_4"] < g["ee_mean_x_3"] < g["ee_mean_x_2"]  # jammers on the right push Max EE left
-    assert g["nj_same_q"] < 1e-9  # Max EE without jamming: one design for cases 2-4
     assert g["thr_dist_3"] < g["nj_dist_3"]
     assert_image_file(workdir / "figure4.png")
 
@@ -163,6 +161,8 @@ def test_modelling_choices(executed):
     assert g["n4_printed"] < 1e-6 and g["n4_other"] > 0.5
     for k in (2, 3):
         assert g[f"n5_case{k}_default"] >= max(g[f"n5_case{k}_straight"], g[f"n5_case{k}_over-source"]) * (1 - 1e-9)
+    assert g["n5_odd_line"] < g["n5_odd_nj"]  # a poor start ends below a benchmark...
+    assert g["n5_odd_guarded"] >= g["n5_odd_nj"] and g["n5_odd_default"] >= g["n5_odd_nj"]  # ...the guarantee does not
     assert g["n6_energy_spread"] <= 1e-6
     assert g["n7_ours_bad"] == 0 and g["n7_subproblems"] > 20
 

@@ -78,6 +78,8 @@ def test_a_failed_run_is_a_row_with_its_status(tmp_path):
 
 
 def test_sweep_rejects_bad_input(tmp_path):
+    with pytest.raises(ValueError, match=r"unknown option\(s\) mu_outer of ueejam.solve"):
+        ueejam.sweep(_scenarios(), cache=tmp_path, progress=False, mu_outer=1e-3)
     with pytest.raises(ValueError, match=r"unknown algorithm 'fastest'"):
         ueejam.sweep(_scenarios(), ["fastest"], cache=tmp_path, progress=False)
     with pytest.raises(ValueError, match=r"scenarios must be Scenario objects or \(params, Scenario\) pairs"):

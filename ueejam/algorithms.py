@@ -31,6 +31,8 @@ Strategies
 
 from __future__ import annotations
 
+import dataclasses
+import inspect
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -41,11 +43,28 @@ from . import model
 from .initial import Trajectory, check_feasible, default_start, over_source, straight_line, track
 from .model import Metrics
 from .scenario import Scenario
-from .subproblem import SOLVE_COUNTER, ExpansionPoint, build
+from .subproblem import SOLVE_COUNTER, ExpansionPoint, SolverError, build
 
 ALGORITHMS = ("max-ee", "max-throughput", "max-ee-no-jamming")
 STRATEGIES = ("algorithm1", "merged", "fast")
-NAMED_STARTS = ("auto", "straight", "over-source", "default")
+_NAMED_STARTS = {"straight": straight_line, "over-source": over_source, "default": default_start}
+NAMED_STARTS = ("auto", *_NAMED_STARTS)
+
+
+def design_scenario(scenario: Scenario, algorithm: str) -> Scenario:
+    """The scenario an algorithm designs for: without the jammers for "max-ee-no-jamming"."""
+    return scenario.without_jammers() if algorithm == "max-ee-no-jamming" else scenario
+
+
+def with_scenario(sol: "Solution", scenario: Scenario) -> "Solution":
+    """The same trajectory as a solution of ``scenario`` (same slots), its metrics evaluated there.
+
+    "Max EE without jamming" designs depend only on the scenario without jammers, so one
+    design serves every jammer placement.
+    """
+    if sol.scenario == scenario:
+        return sol
+    return dataclasses.replace(sol, scenario=scenario, metrics=model.evaluate(scenario, sol.q, sol.v, sol.a))
 
 
 @dataclass(frozen=True)
@@ -169,20 +188,22 @@ def _sca(design: Scenario, kind: str, start: Trajectory, *, nested: bool, mu: fl
     loop: lambda = that EE, solve, lambda = sum R~^l / E~ of the solution, until
     |F(lambda)| <= eta (Algorithm 1). Without, it solves once and moves on. Either way
     the current point is feasible for (32) with F = 0, so each solution has F >= 0: its
-    bound ratio, and so its true EE, is at least the current EE. The loop stops when
-    the objective changes by at most ``mu`` (relative), or after ``max_outer`` iterations.
+    bound ratio, and so its true EE, is at least the current EE. (With
+    ``bound_height=False`` the jammer bound is not tight at the current point, and this
+    argument, and with it the monotone climb, is lost.) The loop stops when the
+    objective changes by at most ``mu`` (relative), or after ``max_outer`` iterations;
+    ``converged`` is True only for the first, with every inner loop ended by ``eta``.
     """
     opts = solver_options or {}
     traj = start
     current = _objective_of(design, kind, traj)
     history: list[Iteration] = []
-    converged = False
+    converged, inner_ok = False, True
     for k in range(1, max_outer + 1):
         t0 = time.perf_counter()
         point = ExpansionPoint.at(design, traj.q, traj.v)
         sp = build(design, point, kind, bound_height)
         lams, Fs, solver_time = [], [], 0.0
-        inner_ok = True
         if kind == "ee":
             lam = current  # lambda^k = sum R~^l / E~ at the expansion point (Algorithm 1, step 3)
             for j in range(max_inner if nested else 1):
@@ -194,9 +215,10 @@ def _sca(design: Scenario, kind: str, start: Trajectory, *, nested: bool, mu: fl
                 Fs.append(sol.objective)
                 if not nested or abs(sol.objective) <= eta:  # step 7: |F(lambda)| <= eta
                     break
-                lam = sol.numerator / sol.denominator  # step 6
+                # step 6 (a ratio below 0 only arises with bounds that are not tight, bound_height=False)
+                lam = max(sol.numerator / sol.denominator, 0.0)
             else:
-                inner_ok = False
+                inner_ok = False  # an inner loop stopped at max_inner
             objective = sol.numerator / sol.denominator
         else:
             sol = sp.solve(**opts)
@@ -230,9 +252,6 @@ def resample(traj: Trajectory, old: Scenario, new: Scenario) -> Trajectory:
     q = np.vstack([np.array(old.start), traj.q])
     q_ref = np.column_stack([np.interp(t_new, t_old, q[:, j]) for j in range(2)])
     return track(new, q_ref, label=f"resampled from dt = {old.dt:g} s, T = {old.T:g} s")
-
-
-_NAMED_STARTS = {"straight": straight_line, "over-source": over_source, "default": default_start}
 
 
 def _start_spec(scenario: Scenario, spec):
@@ -325,12 +344,12 @@ def solve(scenario: Scenario, algorithm: str = "max-ee", *, start="auto", strate
         raise ValueError(f"guarantee must be True or False, got {guarantee!r}")
 
     kind = "throughput" if algorithm == "max-throughput" else "ee"
-    design = scenario.without_jammers() if algorithm == "max-ee-no-jamming" else scenario
+    design = design_scenario(scenario, algorithm)
     if kind == "ee" and model.energy_lower_bound(design) <= 0:
         raise ValueError(
             f"mass = {scenario.mass:g} kg with free boundary velocities lets Delta_K cancel the propulsion "
-            f"energy (E_UAV can fall to {model.energy_lower_bound(design):.3g} J <= 0), so the EE is unbounded: "
-            "fix v_start and v_end, or lower the mass"
+            f"energy (E_UAV has the lower bound {model.energy_lower_bound(design):.3g} J <= 0), so the EE may be "
+            "unbounded: fix v_start and v_end, or lower the mass"
         )
     sca = dict(nested=strategy == "algorithm1", mu=mu, eta=eta, max_outer=max_outer, max_inner=max_inner,
                rebuild_each_solve=rebuild_each_solve, bound_height=bound_height, solver_options=solver_options,
@@ -346,7 +365,7 @@ def solve(scenario: Scenario, algorithm: str = "max-ee", *, start="auto", strate
 
     def refine(label: str, c_run: _Run) -> None:  # the fine stage of "fast", from a coarse result
         run = _sca(design, kind, resample(c_run.traj, coarse, design), **sca)
-        runs.append((label, _Run(run.traj, c_run.history + run.history, run.converged)))
+        runs.append((label, _Run(run.traj, c_run.history + run.history, c_run.converged and run.converged)))
 
     def run_from(spec) -> None:
         if isinstance(spec, Trajectory):
@@ -365,7 +384,7 @@ def solve(scenario: Scenario, algorithm: str = "max-ee", *, start="auto", strate
         for make in builders:
             try:
                 starts.append(make(coarse or design))
-            except ValueError as exc:  # this start does not exist here; say why if none does
+            except (ValueError, SolverError) as exc:  # this start does not exist here; say why if none does
                 reasons.append(str(exc))
             if kind == "throughput" and starts:
                 break
@@ -383,14 +402,15 @@ def solve(scenario: Scenario, algorithm: str = "max-ee", *, start="auto", strate
             raise ValueError("start must name at least one starting point")
         for spec in [_start_spec(scenario, spec) for spec in specs]:
             run_from(spec)
+    if benchmarks is not None and not (algorithm == "max-ee" and guarantee):
+        raise ValueError('benchmarks are only used by the guarantee of "max-ee" (guarantee=True)')
     if algorithm == "max-ee" and guarantee:
         if benchmarks is None:
-            bench_start = start if isinstance(start, str) else "auto"
-            benchmarks = [solve(scenario, alg, start=bench_start, **options)
+            benchmarks = [solve(scenario, alg, **benchmark_options(options, start))
                           for alg in ("max-throughput", "max-ee-no-jamming")]
-        for b in benchmarks:
-            if b.algorithm not in ("max-throughput", "max-ee-no-jamming") or b.scenario != scenario:
-                raise ValueError("benchmarks must be max-throughput and max-ee-no-jamming solutions of this scenario")
+        if sorted(b.algorithm for b in benchmarks) != ["max-ee-no-jamming", "max-throughput"] or any(
+                b.scenario != scenario for b in benchmarks):
+            raise ValueError("benchmarks must be one max-throughput and one max-ee-no-jamming solution of this scenario")
         best_bench = max(benchmarks, key=lambda b: b.metrics.energy_efficiency)
         if best_bench.metrics.energy_efficiency > max(_objective_of(design, kind, r.traj) for _, r in runs):
             run_from(_start_spec(scenario, best_bench))
@@ -405,3 +425,40 @@ def solve(scenario: Scenario, algorithm: str = "max-ee", *, start="auto", strate
         candidates=candidates, wall_time=time.perf_counter() - t0,
         total_solves=SOLVE_COUNTER.solves - solves0, total_solver_time=SOLVE_COUNTER.solver_time - solver_time0,
     )
+
+
+def solve_options(algorithm: str, **options) -> dict:
+    """The options of one :func:`solve` call, completed with its defaults, in one canonical form.
+
+    Two calls that solve the same problem get equal dicts (the result cache keys on
+    them): defaults are filled in, numbers are floats, and ``guarantee`` is kept only for
+    "max-ee". ``benchmarks`` and ``callback`` are not options of the problem.
+
+    Raises
+    ------
+    ValueError
+        Naming any option that :func:`solve` does not take.
+    """
+    params = inspect.signature(solve).parameters
+    names = [n for n, p in params.items() if p.kind is p.KEYWORD_ONLY and n not in ("benchmarks", "callback")]
+    unknown = sorted(set(options) - set(names))
+    if unknown:
+        raise ValueError(f"unknown option(s) {', '.join(unknown)} of ueejam.solve; allowed: {', '.join(names)}")
+    full = {n: options.get(n, params[n].default) for n in names}
+    if algorithm != "max-ee":
+        del full["guarantee"]
+    for n in ("mu", "eta", "coarse_dt"):
+        if isinstance(full[n], (int, float)) and not isinstance(full[n], bool):
+            full[n] = float(full[n])
+    return full
+
+
+def benchmark_options(options: dict, start) -> dict:
+    """The options of the benchmark runs behind a guaranteed "max-ee" call.
+
+    The same options, started from the same named start, or "auto" when the Max-EE run
+    starts from a given trajectory.
+    """
+    out = {k: v for k, v in options.items() if k not in ("guarantee", "start", "benchmarks", "callback")}
+    out["start"] = start if isinstance(start, str) else "auto"
+    return out

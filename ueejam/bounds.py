@@ -32,8 +32,8 @@ def rate_exact(L, I, bandwidth: float):
 def rate_lower_bound(L, I, L_f: np.ndarray, I_f: np.ndarray, bandwidth: float):
     """Lemma 1: R~^l[n], the tangent plane of the convex R~ at (L_f, I_f), eq. (26).
 
-    A global under-estimator of :func:`rate_exact`, equal to it at (L_f, I_f). The
-    bound depends on L and I only through the products L I and L_f I_f, so it holds in
+    A global under-estimator of :func:`rate_exact`, equal to it at (L_f, I_f). It
+    depends on L and I only through L / L_f, I / I_f and L_f I_f, so it is the same in
     any units in which L I = 1 / SINR.
     """
     A = -bandwidth * LOG2E / (L_f + L_f**2 * I_f)  # A_su of Lemma 1

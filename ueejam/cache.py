@@ -2,8 +2,8 @@
 
 A result is keyed by the design scenario (every field), the algorithm, the options of
 :func:`ueejam.solve`, and :func:`code_version` (a hash of the library's own source and
-the versions of cvxpy, Clarabel and numpy), so a change to the code never serves a stale
-result. joblib recomputes an entry that fails to load, so a damaged file costs a
+the versions of cvxpy, Clarabel, numpy and scipy), so a change to the code does not serve
+a stale result. joblib recomputes an entry that fails to load, so a damaged file costs a
 solve, not a crash.
 
 "Max EE without jamming" is keyed by the scenario without its jammers: cases 2-4 of
@@ -12,7 +12,6 @@ Table I share one design and one solve, and each is evaluated under its own jamm
 
 from __future__ import annotations
 
-import dataclasses
 import hashlib
 import os
 import warnings
@@ -21,22 +20,21 @@ from pathlib import Path
 
 import joblib
 
-from . import model
-from .algorithms import Solution, solve
+from .algorithms import Solution, benchmark_options, design_scenario, solve, solve_options, with_scenario
 from .scenario import Scenario
 
 _CODE_VERSION: str | None = None
 
 
 def code_version() -> str:
-    """A hash of the ueejam sources and the numerical libraries' versions."""
+    """A hash of the ueejam sources and the versions of cvxpy, Clarabel, numpy and scipy."""
     global _CODE_VERSION
     if _CODE_VERSION is None:
         h = hashlib.sha256()
         for path in sorted(Path(__file__).parent.glob("*.py")):
             h.update(path.name.encode())
             h.update(path.read_bytes())
-        for dist in ("cvxpy", "clarabel", "numpy"):
+        for dist in ("cvxpy", "clarabel", "numpy", "scipy"):
             h.update(f"{dist}=={metadata.version(dist)}".encode())
         _CODE_VERSION = h.hexdigest()[:16]
     return _CODE_VERSION
@@ -50,15 +48,12 @@ def default_directory() -> Path:
 def _compute(design: dict, algorithm: str, options: dict, code: str, cache_dir: str) -> Solution:
     """The cached function: solve the design scenario (``code`` only keys the entry)."""
     scenario = Scenario.from_dict(design)
-    if algorithm == "max-ee" and options.get("guarantee", True):
-        # the benchmarks as solve() would run them: same options, a named start or "auto"
-        bench = {k: v for k, v in options.items() if k != "guarantee"}
-        if not isinstance(bench.get("start", "auto"), str):
-            bench["start"] = "auto"
+    benchmarks = None
+    if algorithm == "max-ee" and options["guarantee"]:
         cache = ResultCache(cache_dir)
-        options = {**options, "benchmarks": [cache.solve(scenario, alg, **bench)
-                                             for alg in ("max-throughput", "max-ee-no-jamming")]}
-    return solve(scenario, algorithm, **options)
+        bench = benchmark_options(options, options["start"])
+        benchmarks = [cache.solve(scenario, alg, **bench) for alg in ("max-throughput", "max-ee-no-jamming")]
+    return solve(scenario, algorithm, benchmarks=benchmarks, **options)
 
 
 class ResultCache:
@@ -88,20 +83,20 @@ class ResultCache:
         for name in ("callback", "benchmarks"):
             if name in options:
                 raise ValueError(f"{name} cannot be used with the result cache")
-        design = scenario.without_jammers() if algorithm == "max-ee-no-jamming" else scenario
         with warnings.catch_warnings():
             # joblib warns, then recomputes, when an entry cannot be loaded (a damaged file)
             warnings.filterwarnings("ignore", message=".*Exception while loading results", category=UserWarning)
-            sol = self._solve(design.to_dict(), algorithm, options, code_version(), cache_dir=str(self.directory))
-        if sol.scenario != scenario:
-            sol = dataclasses.replace(sol, scenario=scenario, metrics=model.evaluate(scenario, sol.q, sol.v, sol.a))
-        return sol
+            sol = self._solve(*self._key(scenario, algorithm, options), cache_dir=str(self.directory))
+        return with_scenario(sol, scenario)
+
+    @staticmethod
+    def _key(scenario: Scenario, algorithm: str, options: dict) -> tuple:
+        design = design_scenario(scenario, algorithm)
+        return design.to_dict(), algorithm, solve_options(algorithm, **options), code_version()
 
     def is_cached(self, scenario: Scenario, algorithm: str = "max-ee", **options) -> bool:
         """Whether :meth:`solve` with these arguments would load instead of compute."""
-        design = scenario.without_jammers() if algorithm == "max-ee-no-jamming" else scenario
-        return self._solve.check_call_in_cache(design.to_dict(), algorithm, options, code_version(),
-                                               cache_dir=str(self.directory))
+        return self._solve.check_call_in_cache(*self._key(scenario, algorithm, options), cache_dir=str(self.directory))
 
     def clear(self) -> None:
         """Delete every cached result."""

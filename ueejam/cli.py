@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .algorithms import ALGORITHMS, STRATEGIES, solve
+from .algorithms import ALGORITHMS, NAMED_STARTS, STRATEGIES, solve
 from .cache import ResultCache, default_directory
 from .scenario import Scenario, paper_case
 
@@ -114,7 +114,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("scenario", help="scenario file (.toml or .json); see `python -m ueejam scenario`")
     p.add_argument("--algorithm", choices=ALGORITHMS, default="max-ee")
     p.add_argument("--strategy", choices=STRATEGIES, default="fast")
-    p.add_argument("--start", choices=("auto", "straight", "over-source", "default"), default="auto")
+    p.add_argument("--start", choices=NAMED_STARTS, default="auto")
     p.add_argument("--out", metavar="FILE.npz", help="write the trajectory (arrays q, v, a)")
     _add_cache_args(p)
     p.set_defaults(func=cmd_solve)

@@ -23,7 +23,8 @@ from scipy.optimize import brentq
 
 from . import model
 from .scenario import Scenario
-from .subproblem import LENGTH_UNIT, SPEED_UNIT, kinematics, solve_problem, trajectory_values, trajectory_variables
+from .subproblem import (LENGTH_UNIT, SPEED_UNIT, SolverError, kinematics, solve_problem, trajectory_values,
+                         trajectory_variables)
 
 #: Largest relative violation of eqs. (1)-(7) accepted for a starting trajectory.
 FEASIBILITY_TOL = 1e-6
@@ -37,10 +38,6 @@ class Trajectory:
     v: np.ndarray
     a: np.ndarray
     label: str = ""
-
-    @property
-    def N(self) -> int:
-        return self.q.shape[0]
 
 
 def check_feasible(scenario: Scenario, traj: Trajectory, what: str) -> Trajectory:
@@ -57,12 +54,16 @@ def check_feasible(scenario: Scenario, traj: Trajectory, what: str) -> Trajector
 def straight_line(scenario: Scenario) -> Trajectory:
     """Fly from start to end at the constant velocity (end - start) / T.
 
+    With fixed boundary velocities the constant velocity does not fit, and the nearest
+    feasible trajectory to the line is found with :func:`track`.
+
     Raises
     ------
     ValueError
         If that speed is below v_min (T is too long for a straight flight; use
-        :func:`over_source`) or the scenario fixes boundary velocities that the straight
-        line cannot meet (then the nearest feasible trajectory is found with :func:`track`).
+        :func:`over_source`).
+    SolverError
+        If no trajectory near the line meets fixed boundary velocities.
     """
     s = scenario
     start, end = np.array(s.start), np.array(s.end)
@@ -107,6 +108,11 @@ def track(scenario: Scenario, q_ref: np.ndarray, v_ref: np.ndarray | None = None
     if v_ref is None:
         solve_problem(cp.Problem(objective, con), what + " without the speed floor")
         v_ref = v.value
+    v_ref = np.array(v_ref, dtype=float)
+    if s.v_start is not None:  # a fixed first or last velocity gives the direction of its slot
+        v_ref[0] = s.v_start
+    if s.v_end is not None:
+        v_ref[-1] = s.v_end
     norms = np.linalg.norm(v_ref, axis=1, keepdims=True)
     if np.any(norms <= 0):
         raise ValueError("v_ref must be nonzero in every slot to give a direction of flight")
@@ -206,8 +212,8 @@ def default_start(scenario: Scenario) -> Trajectory:
     """The straight line where it is feasible (speed >= v_min), else :func:`over_source`."""
     try:
         return straight_line(scenario)
-    except ValueError as straight_error:
+    except (ValueError, SolverError) as straight_error:
         try:
             return over_source(scenario)
-        except ValueError as source_error:
+        except (ValueError, SolverError) as source_error:
             raise ValueError(f"no default start: {straight_error}; and {source_error}") from None

@@ -71,8 +71,10 @@ def energy_lower_bound(scenario: Scenario) -> float:
 
     Level flight at the speed of least power, V* = (c2 / (3 c1))^(1/4) clipped to
     [v_min, v_max], and Delta_K at its least: the largest ||v[1]|| and the smallest
-    ||v[N]|| the boundary conditions allow. Where this is not positive, the energy can
-    vanish and "maximise bits per joule" has no answer (reproduction note 3).
+    ||v[N]|| the boundary conditions allow. The bound is not always reached (a flight
+    cannot cruise at V* and start at v_max), but where it is not positive nothing
+    keeps the energy away from 0, and "maximise bits per joule" may have no answer
+    (reproduction note 3).
     """
     s = scenario
     V = min(max((s.c2 / (3 * s.c1)) ** 0.25, s.v_min), s.v_max)
@@ -190,9 +192,7 @@ def evaluate(scenario: Scenario, q: np.ndarray, v: np.ndarray, a: np.ndarray) ->
     if np.any(speed <= 0):
         raise ValueError("v must be nonzero in every slot: the propulsion power c2/||v|| is infinite at rest")
     r = rate(scenario, q)
-    p = propulsion_power(scenario, v, a)
-    dk = delta_k(scenario, v)
-    e = scenario.dt * float(np.sum(p)) + dk
+    e = energy(scenario, v, a)
     sum_kbit = float(np.sum(r)) / 1e3
     bits = scenario.dt * float(np.sum(r))
     return Metrics(
@@ -202,9 +202,9 @@ def evaluate(scenario: Scenario, q: np.ndarray, v: np.ndarray, a: np.ndarray) ->
         energy_j=e,
         energy_efficiency=sum_kbit / e,
         ee_kbit_per_j=bits / 1e3 / e,
-        delta_k_j=dk,
+        delta_k_j=delta_k(scenario, v),
         rate_bps=r,
-        power_w=p,
+        power_w=propulsion_power(scenario, v, a),
         speed=speed,
         residuals=residuals(scenario, q, v, a),
     )

@@ -97,10 +97,12 @@ def plot_trajectories(scenario: Scenario, solutions: Mapping[str, object], ax=No
 
 
 def plot_speeds(solutions: Mapping[str, object], ax=None, title: str | None = None, dt: float | None = None):
-    """Figure 3: speed ||v[n]|| against time for each solution."""
+    """Figure 3: speed ||v[n]|| against time, for Solutions or (N, 2) velocity arrays (then give ``dt``)."""
     ax = _ax(ax, figsize=(6, 3.5))
     for alg, sol in solutions.items():
         v = getattr(sol, "v", sol)
+        if dt is None and not hasattr(sol, "scenario"):
+            raise ValueError("plot_speeds needs dt (the slot length in s) to plot velocity arrays")
         step = dt if dt is not None else sol.scenario.dt
         t = step * np.arange(1, len(v) + 1)
         ax.plot(t, np.linalg.norm(v, axis=1), **STYLE.get(alg, dict(label=str(alg))))

@@ -220,10 +220,6 @@ class Scenario:
             out[f.name] = value
         return out
 
-    def key(self) -> str:
-        """A canonical JSON string of the fields, used to key cached results."""
-        return json.dumps(self.to_dict(), sort_keys=True)
-
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> "Scenario":
         """Build from a mapping, rejecting unknown keys by name."""

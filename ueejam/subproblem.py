@@ -21,6 +21,7 @@ everything in SI units.
 
 from __future__ import annotations
 
+import threading
 import time
 import warnings
 from dataclasses import dataclass, field
@@ -54,15 +55,14 @@ class SolverError(RuntimeError):
         self.status = status
 
 
-@dataclass
-class SolveCounter:
-    """Convex solves in this process, and seconds inside the solver (for accounting)."""
+class SolveCounter(threading.local):
+    """Convex solves in this thread, and seconds inside the solver (for accounting)."""
 
     solves: int = 0
     solver_time: float = 0.0
 
 
-#: Every call of :func:`solve_problem` adds to this counter.
+#: Every call of :func:`solve_problem` adds to the counter of its thread.
 SOLVE_COUNTER = SolveCounter()
 
 

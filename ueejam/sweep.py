@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 from tqdm.auto import tqdm
 
-from .algorithms import ALGORITHMS, Solution
+from .algorithms import ALGORITHMS, Solution, design_scenario, solve_options, with_scenario
 from .cache import ResultCache
 from .model import SUMMARY_KEYS
 from .scenario import JAMMER_SQUARE, Scenario
@@ -69,9 +69,7 @@ def _run(cache_dir: str, task: Task, options: dict) -> tuple[Solution | None, st
 
 def _computation(task: Task) -> tuple[Scenario, str]:
     """What a task computes: Max EE without jamming depends only on the scenario without jammers."""
-    if task.algorithm == "max-ee-no-jamming":
-        return task.scenario.without_jammers(), task.algorithm
-    return task.scenario, task.algorithm
+    return design_scenario(task.scenario, task.algorithm), task.algorithm
 
 
 def run_tasks(tasks: Sequence[Task], *, executor: Executor | None = None, jobs: int | None = None,
@@ -87,6 +85,7 @@ def run_tasks(tasks: Sequence[Task], *, executor: Executor | None = None, jobs: 
     for t in tasks:
         if t.algorithm not in ALGORITHMS:
             raise ValueError(f"unknown algorithm {t.algorithm!r}; choose one of {', '.join(ALGORITHMS)}")
+    solve_options("max-ee", **options)  # an option solve() does not take fails here, not in every worker
     tmp = tempfile.TemporaryDirectory(prefix="ueejam-cache-") if cache is None else None
     cache = ResultCache(tmp.name if tmp else cache) if not isinstance(cache, ResultCache) else cache
     own = executor is None
@@ -103,8 +102,8 @@ def run_tasks(tasks: Sequence[Task], *, executor: Executor | None = None, jobs: 
 
     def resolve(j: int, result: tuple) -> None:
         sol, status, message = result
-        if sol is not None and sol.scenario != tasks[j].scenario:  # same design, other jammers: from the cache
-            sol = cache.solve(tasks[j].scenario, tasks[j].algorithm, **options)
+        if sol is not None:  # the same design serves other jammers (Max EE without jamming)
+            sol = with_scenario(sol, tasks[j].scenario)
         results[j] = (sol, status, message)
         bar.update(1)
 

@@ -29,6 +29,11 @@ COLUMNS = (("average_speed_m_s", "speed (m/s)"), ("sum_throughput_kbit", "throug
 CASES = (1, 2, 3, 4)
 
 
+def _fmt(key: str) -> str:
+    """Number format of a Table I column: EE to 0.01, speed to 0.1, the rest to 1."""
+    return ".2f" if "efficiency" in key else (".1f" if "speed" in key else ".0f")
+
+
 def paper_table1() -> list[dict]:
     """The paper's Table I as rows (algorithm, case, and the four columns)."""
     text = resources.files("ueejam").joinpath("data/table1.csv").read_text()
@@ -131,8 +136,7 @@ def format_table1(rows: list[dict]) -> str:
     for r in rows:
         line = f"{r['algorithm']:<18} {r['case']:>4}"
         for key, _ in COLUMNS:
-            p, o = r[f"paper_{key}"], r[f"ours_{key}"]
-            fmt = ".2f" if "efficiency" in key else (".1f" if "speed" in key else ".0f")
+            p, o, fmt = r[f"paper_{key}"], r[f"ours_{key}"], _fmt(key)
             line += f" | {p:>10{fmt}} {o:>10{fmt}} {r[f'reldiff_{key}']:>+7.1%}"
         lines.append(line)
     lines.append("Throughput and EE in Table I's convention: sum_n R[n] without dt (note 1); "
@@ -149,7 +153,7 @@ def table1_html(rows: list[dict]) -> str:
     for r in rows:
         cells = [f"<td>{names[r['algorithm']]}</td><td>{r['case']}</td>"]
         for key, _ in COLUMNS:
-            fmt = ".2f" if "efficiency" in key else (".1f" if "speed" in key else ".0f")
+            fmt = _fmt(key)
             cells.append(f"<td>{r[f'paper_{key}']:{fmt}}</td><td><b>{r[f'ours_{key}']:{fmt}}</b></td>"
                          f"<td>{r[f'reldiff_{key}']:+.1%}</td>")
         body.append("<tr>" + "".join(cells) + "</tr>")
