@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import json
 
-import numpy as np
 import pytest
 
 from notebook_support import ALL, NOTEBOOKS, assert_image_file, glued, html_outputs, images, run_notebook

@@ -171,6 +171,7 @@ class _Run:
     traj: Trajectory
     history: tuple[Iteration, ...]
     converged: bool
+    value: float  # EE (or throughput) of traj under the design scenario
 
 
 def _objective_of(design: Scenario, kind: str, traj: Trajectory) -> float:
@@ -235,7 +236,7 @@ def _sca(design: Scenario, kind: str, start: Trajectory, *, nested: bool, mu: fl
         if done:
             converged = inner_ok
             break
-    return _Run(traj, tuple(history), converged)
+    return _Run(traj, tuple(history), converged, current)
 
 
 def resample(traj: Trajectory, old: Scenario, new: Scenario) -> Trajectory:
@@ -345,12 +346,18 @@ def solve(scenario: Scenario, algorithm: str = "max-ee", *, start="auto", strate
 
     kind = "throughput" if algorithm == "max-throughput" else "ee"
     design = design_scenario(scenario, algorithm)
-    if kind == "ee" and model.energy_lower_bound(design) <= 0:
+    if kind == "ee" and (least := model.energy_lower_bound(design)) <= 0:
         raise ValueError(
             f"mass = {scenario.mass:g} kg with free boundary velocities lets Delta_K cancel the propulsion "
-            f"energy (E_UAV has the lower bound {model.energy_lower_bound(design):.3g} J <= 0), so the EE may be "
-            "unbounded: fix v_start and v_end, or lower the mass"
+            f"energy (E_UAV has the lower bound {least:.3g} J <= 0), so the EE may be unbounded: "
+            "fix v_start and v_end, or lower the mass"
         )
+    if benchmarks is not None:  # checked before anything is solved
+        if not (algorithm == "max-ee" and guarantee):
+            raise ValueError('benchmarks are only used by the guarantee of "max-ee" (guarantee=True)')
+        if sorted(b.algorithm for b in benchmarks) != ["max-ee-no-jamming", "max-throughput"] or any(
+                b.scenario != scenario for b in benchmarks):
+            raise ValueError("benchmarks must be one max-throughput and one max-ee-no-jamming solution of this scenario")
     sca = dict(nested=strategy == "algorithm1", mu=mu, eta=eta, max_outer=max_outer, max_inner=max_inner,
                rebuild_each_solve=rebuild_each_solve, bound_height=bound_height, solver_options=solver_options,
                callback=callback)
@@ -365,11 +372,12 @@ def solve(scenario: Scenario, algorithm: str = "max-ee", *, start="auto", strate
 
     def refine(label: str, c_run: _Run) -> None:  # the fine stage of "fast", from a coarse result
         run = _sca(design, kind, resample(c_run.traj, coarse, design), **sca)
-        runs.append((label, _Run(run.traj, c_run.history + run.history, c_run.converged and run.converged)))
+        runs.append((label, dataclasses.replace(run, history=c_run.history + run.history,
+                                                converged=c_run.converged and run.converged)))
 
     def run_from(spec) -> None:
-        if isinstance(spec, Trajectory):
-            runs.append((spec.label, _Run(spec, (), True)))  # a given start is itself a candidate
+        if isinstance(spec, Trajectory):  # a given start is itself a candidate
+            runs.append((spec.label, _Run(spec, (), True, _objective_of(design, kind, spec))))
             runs.append((spec.label, _sca(design, kind, spec, **sca)))
         elif two_stage:
             c_start = spec(coarse)
@@ -392,7 +400,7 @@ def solve(scenario: Scenario, algorithm: str = "max-ee", *, start="auto", strate
             raise ValueError("no starting point exists for this scenario: " + "; ".join(reasons))
         if two_stage:  # converge every start on the coarse slots, and refine only the best of them
             coarse_runs = [(t.label, _sca(coarse, kind, t, **sca)) for t in starts]
-            refine(*max(coarse_runs, key=lambda lr: _objective_of(coarse, kind, lr[1].traj)))
+            refine(*max(coarse_runs, key=lambda lr: lr[1].value))
         else:
             for t in starts:
                 runs.append((t.label, _sca(design, kind, t, **sca)))
@@ -402,22 +410,16 @@ def solve(scenario: Scenario, algorithm: str = "max-ee", *, start="auto", strate
             raise ValueError("start must name at least one starting point")
         for spec in [_start_spec(scenario, spec) for spec in specs]:
             run_from(spec)
-    if benchmarks is not None and not (algorithm == "max-ee" and guarantee):
-        raise ValueError('benchmarks are only used by the guarantee of "max-ee" (guarantee=True)')
     if algorithm == "max-ee" and guarantee:
         if benchmarks is None:
             benchmarks = [solve(scenario, alg, **benchmark_options(options, start))
                           for alg in ("max-throughput", "max-ee-no-jamming")]
-        if sorted(b.algorithm for b in benchmarks) != ["max-ee-no-jamming", "max-throughput"] or any(
-                b.scenario != scenario for b in benchmarks):
-            raise ValueError("benchmarks must be one max-throughput and one max-ee-no-jamming solution of this scenario")
         best_bench = max(benchmarks, key=lambda b: b.metrics.energy_efficiency)
-        if best_bench.metrics.energy_efficiency > max(_objective_of(design, kind, r.traj) for _, r in runs):
+        if best_bench.metrics.energy_efficiency > max(run.value for _, run in runs):
             run_from(_start_spec(scenario, best_bench))
 
-    scored = [(label, run, _objective_of(design, kind, run.traj)) for label, run in runs]
-    label, best, _ = max(scored, key=lambda x: x[2])
-    candidates = tuple((lab if run.history else f"{lab} (unchanged)", val) for lab, run, val in scored)
+    label, best = max(runs, key=lambda lr: lr[1].value)
+    candidates = tuple((lab if run.history else f"{lab} (unchanged)", run.value) for lab, run in runs)
     return Solution(
         scenario=scenario, algorithm=algorithm, q=best.traj.q, v=best.traj.v, a=best.traj.a,
         metrics=model.evaluate(scenario, best.traj.q, best.traj.v, best.traj.a),

@@ -25,6 +25,7 @@ from .algorithms import solve
 from .initial import straight_line
 from .scenario import paper_case
 from .subproblem import ExpansionPoint, build
+from .sweep import computation
 from .table1 import check_table1, run_table1, table1_rows, table1_tasks
 
 STRAIGHTFORWARD = dict(strategy="algorithm1", start="straight", rebuild_each_solve=True, guarantee=False)
@@ -69,12 +70,14 @@ def run_bench(jobs: int | None = None, large: bool = True) -> int:
     print("-" * len(head))
     worst = 0.0
     tot = dict(ow=0.0, os=0, ot=0.0, pw=0.0, ps=0, pt=0.0)
+    seen = set()  # computations done: ours solves each once (Max EE without jamming of cases 2-4 share one)
     for task in tasks:
         key = (task.algorithm, task.params["case"])
         o, p = ours[key], plain[key]
         diff = o.metrics.energy_efficiency / p.metrics.energy_efficiency - 1
         worst = min(worst, diff)
-        shared = task.algorithm == "max-ee-no-jamming" and key[1] > 2  # same design as case 2: solved once
+        shared = computation(task) in seen
+        seen.add(computation(task))
         ow, os_, ot = (0.0, 0, 0.0) if shared else (o.wall_time, o.total_solves, o.total_solver_time)
         tot["ow"] += ow
         tot["os"] += os_

@@ -67,7 +67,7 @@ def _run(cache_dir: str, task: Task, options: dict) -> tuple[Solution | None, st
         return None, "invalid", str(exc)
 
 
-def _computation(task: Task) -> tuple[Scenario, str]:
+def computation(task: Task) -> tuple[Scenario, str]:
     """What a task computes: Max EE without jamming depends only on the scenario without jammers."""
     return design_scenario(task.scenario, task.algorithm), task.algorithm
 
@@ -108,7 +108,7 @@ def run_tasks(tasks: Sequence[Task], *, executor: Executor | None = None, jobs: 
         bar.update(1)
 
     def submit(i: int) -> None:
-        comp = _computation(tasks[i])
+        comp = computation(tasks[i])
         if comp in done:
             resolve(i, done[comp])
         elif comp in followers:
@@ -117,9 +117,13 @@ def run_tasks(tasks: Sequence[Task], *, executor: Executor | None = None, jobs: 
             followers[comp] = [i]
             pending[executor.submit(_run, str(cache.directory), tasks[i], options)] = comp
 
+    bench_of: dict[Scenario, list[int]] = {}  # scenario -> its benchmark tasks
+    for i, t in enumerate(tasks):
+        if t.algorithm != "max-ee":
+            bench_of.setdefault(t.scenario, []).append(i)
+
     def benchmarks_done(j: int) -> bool:
-        return all(results[i] is not None for i, t in enumerate(tasks)
-                   if t.scenario == tasks[j].scenario and t.algorithm != "max-ee")
+        return all(results[i] is not None for i in bench_of.get(tasks[j].scenario, ()))
 
     try:
         for i in range(len(tasks)):

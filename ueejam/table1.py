@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from .algorithms import Solution
+from .plotting import STYLE
 from .scenario import paper_case
 from .sweep import Task, run_tasks, write_csv
 
@@ -146,12 +147,11 @@ def format_table1(rows: list[dict]) -> str:
 
 def table1_html(rows: list[dict]) -> str:
     """Table I as an HTML table: paper, ours and the relative difference for each column."""
-    names = {"max-throughput": "Max Throughput", "max-ee-no-jamming": "Max EE without jamming", "max-ee": "Max EE"}
     head = "".join(f'<th colspan="3">{title}</th>' for _, title in COLUMNS)
     sub = "".join("<th>paper</th><th>ours</th><th>diff</th>" for _ in COLUMNS)
     body = []
     for r in rows:
-        cells = [f"<td>{names[r['algorithm']]}</td><td>{r['case']}</td>"]
+        cells = [f"<td>{STYLE[r['algorithm']]['label']}</td><td>{r['case']}</td>"]
         for key, _ in COLUMNS:
             fmt = _fmt(key)
             cells.append(f"<td>{r[f'paper_{key}']:{fmt}}</td><td><b>{r[f'ours_{key}']:{fmt}}</b></td>"

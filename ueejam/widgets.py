@@ -38,8 +38,7 @@ import ipywidgets as widgets
 import numpy as np
 from matplotlib.figure import Figure
 
-from . import model
-from .algorithms import ALGORITHMS, Solution, resample, solve
+from .algorithms import ALGORITHMS, Solution, design_scenario, resample, solve, with_scenario
 from .plotting import STYLE, plot_speeds, plot_trajectories
 from .scenario import Scenario
 from .subproblem import SolverError
@@ -278,10 +277,12 @@ class Explorer:
         t0 = time.perf_counter()
         old = prev.solution if prev is not None else None
         same_slots = old is not None and old.scenario.replace(jammers=scenario.jammers, P_m=scenario.P_m) == scenario
-        if alg == "max-ee-no-jamming" and same_slots:
-            # the design scenario has no jammers: unchanged, so is its solution
-            sol = dataclasses.replace(old, scenario=scenario, metrics=model.evaluate(scenario, old.q, old.v, old.a),
-                                      wall_time=time.perf_counter() - t0, total_solves=0, total_solver_time=0.0)
+        if old is not None and old.scenario != scenario and design_scenario(old.scenario, alg) == design_scenario(
+                scenario, alg):
+            # the scenario changed but not its design problem (Max EE without jamming when only the jammers
+            # did): nor does the solution
+            sol = dataclasses.replace(with_scenario(old, scenario), wall_time=time.perf_counter() - t0,
+                                      total_solves=0, total_solver_time=0.0)
             return SolveRecord(sol, "re-evaluated", "ueejam.evaluate(scenario, previous.q, previous.v, previous.a)")
         if same_slots:
             sol = solve(scenario, alg, start=old, callback=callback, **kwargs)
