@@ -10,7 +10,7 @@ execute:
   # Notebooks run in the build and are cached by jupyter-cache: a notebook runs again only
   # when its code changes (clear the cache with `jupyter-book clean --all .`).
   execute_notebooks: cache
-  # the slowest notebook, Figure 5 at full size, takes about 5 minutes on 2 cores
+  # the slowest notebook, Figure 5 at full size, takes under 2 minutes on 2 cores
   timeout: 1800
   allow_errors: false
   # run each notebook in a temporary directory, so the files it writes stay out of the tree
@@ -50,6 +50,7 @@ sphinx:
   local_extensions:
     offline_mathjax: book/_ext  # MathJax from the book itself, not a CDN
     page_assets: book/_ext  # each script once (a clean console), the book's stylesheet book/_static/ueejam.css
+    parallel_execution: book/_ext  # the stale notebooks run side by side (jupyter-cache's executor), then myst-nb reads them
   extra_extensions:
     - sphinx.ext.autodoc  # the API reference, from the numpy-style docstrings
     - sphinx.ext.napoleon
