@@ -7,11 +7,14 @@ Short flights (T = 60 s, 2 s slots) keep each cold solve near a second.
 
 from __future__ import annotations
 
+import concurrent.futures
 import os
 import subprocess
 import sys
 import threading
 import time
+from datetime import UTC, datetime, timedelta
+from types import SimpleNamespace
 
 import pytest
 
@@ -327,6 +330,7 @@ def test_the_server_preheats_a_pool_culls_and_shares_one_directory(tmp_path):
         "--port=9000",
         "--MappingKernelManager.cull_connected=False",
         "--VoilaConfiguration.show_tracebacks=False",
+        "--VoilaConfiguration.multi_kernel_manager_class=ueejam.voila_kernels.ClassKernelManager",
     ):
         assert flag in argv
     assert any(a.startswith("--MappingKernelManager.cull_idle_timeout=") for a in argv)
@@ -350,3 +354,80 @@ def test_the_server_preheats_a_pool_culls_and_shares_one_directory(tmp_path):
 def test_bad_server_settings_are_refused(tmp_path, field, value, message):
     with pytest.raises(ValueError, match=message):
         ServerSettings(directory=tmp_path, **{field: value})
+
+
+def _ready(kernel_id: str) -> concurrent.futures.Future:
+    item = concurrent.futures.Future()
+    item.set_result({"kernel_id": kernel_id})
+    return item
+
+
+def test_a_kernel_handed_to_a_page_is_not_culled_before_the_page_connects():
+    """The culler must not shut down a kernel that a page took but has not connected to yet."""
+    pytest.importorskip("jupyter_server")
+    from ueejam.voila_kernels import ClassKernelManager
+
+    km = ClassKernelManager(page_connect_timeout=300.0)
+    long_ago = datetime.now(UTC) - timedelta(hours=1)
+    km._kernels = {k: SimpleNamespace(last_activity=long_ago) for k in ("a", "b", "c")}
+    km._kernel_connections = dict.fromkeys(km._kernels, 0)
+    starting = concurrent.futures.Future()  # a kernel still running the notebook: not in the pool yet
+    km._pools = {"explorer-app.ipynb": [_ready("a"), _ready("b"), starting]}
+    assert km.pooled_kernels() == {"a", "b"}
+    assert km.note_handed_out() == set()  # nothing has left the pool
+    assert not km.awaits_its_page("c")
+
+    km._pools["explorer-app.ipynb"].pop(0)  # a page takes kernel a
+    assert km.note_handed_out() == {"a"}
+    assert km.awaits_its_page("a") and not km.awaits_its_page("b")
+    assert km.note_handed_out() == set()  # noted once
+
+    km._kernel_connections["a"] = 1  # the page connected: the culler's own rules from now on
+    assert not km.awaits_its_page("a")
+    km._kernel_connections["a"] = 0
+    assert not km.awaits_its_page("a")
+
+    km._pools["explorer-app.ipynb"].pop(0)  # a page takes kernel b and never connects
+    km.note_handed_out()
+    km._awaiting_page["b"] -= timedelta(seconds=301)
+    assert not km.awaits_its_page("b")  # given up after page_connect_timeout
+
+
+def _record(students: int, **over) -> dict:
+    base = dict(students=students, pss_gb=2.0 * (students + 2) / 10, kernel_rss_mb=250.0, cpu_per_student=1.2)
+    return {**base, **over}
+
+
+def test_recorded_runs_replace_the_run_of_the_same_class_size(tmp_path):
+    from ueejam.classroom_bench import load_records, save_record
+
+    path = tmp_path / "runs.json"
+    save_record(_record(30, errors=3), path)
+    save_record(_record(10), path)
+    save_record(_record(30, errors=0), path)
+    runs = load_records(path)
+    assert [r["students"] for r in runs] == [10, 30]
+    assert runs[1]["errors"] == 0
+
+
+def test_a_class_of_200_is_scaled_per_student_from_a_run():
+    from ueejam.classroom_bench import SPARE_KERNELS, class_needs
+
+    need = class_needs(_record(30), 200)
+    assert need["kernels"] == 200 + SPARE_KERNELS
+    assert need["memory_gb"] == pytest.approx((200 + SPARE_KERNELS) * 0.25, rel=1e-12)
+    assert need["memory_pss_gb"] == pytest.approx((200 + SPARE_KERNELS) * 0.2, rel=1e-12)
+    assert need["cores"] == pytest.approx(200 * 1.2 / 60, rel=1e-12)
+    with pytest.raises(ValueError, match="students must be an integer >= 1"):
+        class_needs(_record(30), 0)
+
+
+def test_the_packaged_runs_are_complete():
+    """The runs the book's explorer page shows: one per class size, each with what the page reads."""
+    from ueejam.classroom_bench import RECORDS, load_records
+
+    runs = load_records(RECORDS)
+    assert len({r["students"] for r in runs}) == len(runs) >= 1
+    for r in runs:
+        assert {"first", "update", "hit_rate", "errors", "memory_gb", "cpu_per_student", "machine", "date"} <= set(r)
+        assert r["first"]["n"] >= 1 and r["update"]["n"] >= 1

@@ -47,7 +47,8 @@ NOTEBOOK = Path(__file__).resolve().parents[1] / "notebooks" / "explorer-app.ipy
 #: Addresses that only this machine can reach.
 LOOPBACK = ("127.0.0.1", "localhost", "::1")
 #: A kernel whose page is gone (its websocket closed) is shut down after this many idle
-#: seconds; a connected kernel is never culled. This is what frees the kernel of a closed
+#: seconds (counted from when it left the pool at the earliest: :mod:`ueejam.voila_kernels`);
+#: a connected kernel is never culled. This is what frees the kernel of a closed
 #: tab: Voila's own "shut down on unload" request is refused by this Voila and
 #: jupyter_server (403, "'_xsrf' argument missing from POST").
 CULL_IDLE_S = 120
@@ -314,6 +315,8 @@ class ServerSettings:
             f"--MappingKernelManager.cull_idle_timeout={self.cull_idle_s:g}",
             f"--MappingKernelManager.cull_interval={self.cull_interval_s:g}",
             "--MappingKernelManager.cull_connected=False",
+            # a kernel handed to a page is not culled before the page connects (see ueejam.voila_kernels)
+            "--VoilaConfiguration.multi_kernel_manager_class=ueejam.voila_kernels.ClassKernelManager",
             "--VoilaConfiguration.show_tracebacks=False",
         ]
 
@@ -406,6 +409,14 @@ def add_commands(sub, positive_int: Callable[[str], int]) -> None:
     p.add_argument("--seed", type=int, default=0, help="seed of the arrivals and changes (default 0)")
     p.add_argument("--invalid", type=int, default=0, help="students who first try an invalid T (default 0)")
     p.add_argument("--slots", type=positive_int, default=None, help="solves at a time (default: one per CPU core)")
+    p.add_argument(
+        "--record",
+        nargs="?",
+        const="",
+        default=None,
+        metavar="PATH",
+        help="keep the run's figures in PATH (default: the package's data/classroom-bench.json, which the book shows)",
+    )
     p.set_defaults(func=_cmd_bench_classroom)
 
 
@@ -422,9 +433,13 @@ def _cmd_classroom(args) -> int:
 
 
 def _cmd_bench_classroom(args) -> int:
-    from .classroom_bench import bench_classroom
+    from .classroom_bench import RECORDS, bench_classroom, record_of, save_record
 
     out = bench_classroom(
         students=args.students, minutes=args.minutes, seed=args.seed, invalid=args.invalid, slots=args.slots
     )
+    if args.record is not None:
+        path = Path(args.record) if args.record else RECORDS
+        save_record(record_of(out, args.minutes, args.seed, args.invalid), path)
+        print(f"recorded in {path}")
     return 1 if out["errors"] else 0

@@ -56,6 +56,10 @@ CHROMIUM_ARGS = (
 LOCAL_HOSTS = frozenset({"127.0.0.1", "localhost", "::1", "[::1]"})
 #: Chromium flag: every host name but this machine's fails to resolve (no request leaves it).
 LOOPBACK_ONLY = "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE localhost, EXCLUDE 127.0.0.1"
+#: Niceness of the load generator (Playwright's driver and Chromium). In a class the students'
+#: browsers run on their own machines; here they share the server's cores, so the server's
+#: work goes first and the browsers take the cores it leaves.
+GENERATOR_NICE = 10
 #: Kernels started beyond one per student (a reload takes a fresh kernel).
 SPARE_KERNELS = 2
 #: Students arrive within this many seconds of the start (or the first third of a shorter run).
@@ -102,6 +106,7 @@ class Student:
     invalid_at: float | None = None  # monotonic time the invalid setting showed its error
     left_at: float | None = None  # monotonic time the student closed the page
     errors: list[str] = field(default_factory=list)
+    console: list[str] = field(default_factory=list)  # the page's console errors and warnings, timed
 
 
 def _tree(proc: psutil.Process) -> list[psutil.Process]:
@@ -255,6 +260,16 @@ async def _student(
     context = await browser.new_context(viewport={"width": 1400, "height": 1000})  # a browser of its own
     page = await context.new_page()
     page.on("pageerror", lambda exc: st.errors.append(f"script error: {exc}"))
+    t_open = time.monotonic()
+    page.on(
+        "console",
+        lambda msg: (
+            st.console.append(f"{time.monotonic() - t_open:6.1f} s {msg.type}: {msg.text[:300]}")
+            if msg.type in ("error", "warning")
+            else None
+        ),
+    )
+    page.on("websocket", lambda ws: st.console.append(f"{time.monotonic() - t_open:6.1f} s websocket {ws.url}"))
     try:
         t0 = time.monotonic()
         await page.goto(url, timeout=FIRST_TIMEOUT_S * 1000)
@@ -305,8 +320,34 @@ async def _student(
         await context.close()  # the tab closes: its websocket too, and Voila culls the kernel
 
 
+def lower_priority(server_pid: int, niceness: int = GENERATOR_NICE) -> int:
+    """Renice the load generator: this process's children outside the server's tree; returns how many.
+
+    Chromium's renderers are forked from its zygote, reniced here, so pages opened later
+    inherit the niceness.
+    """
+    server = {p.pid for p in _tree(psutil.Process(server_pid))}
+    count = 0
+    for p in psutil.Process().children(recursive=True):
+        if p.pid in server:
+            continue
+        try:
+            p.nice(max(p.nice(), niceness))
+            count += 1
+        except (psutil.NoSuchProcess, psutil.AccessDenied):
+            continue
+    return count
+
+
 async def _run_students(
-    url: str, students: int, seconds: float, seed: int, invalid: int, interval: tuple[float, float], home: Path
+    url: str,
+    students: int,
+    seconds: float,
+    seed: int,
+    invalid: int,
+    interval: tuple[float, float],
+    home: Path,
+    server_pid: int,
 ) -> list[Student]:
     from playwright.async_api import async_playwright
 
@@ -327,6 +368,7 @@ async def _run_students(
         browser = await pw.chromium.launch(
             executable_path=str(CHROMIUM), headless=True, args=[*CHROMIUM_ARGS, LOOPBACK_ONLY], env=env
         )
+        lower_priority(server_pid)  # the students' browsers would run on their own machines
         try:
             # a browser context per student: one profile for all would share its 6 connections per host
             end = time.monotonic() + seconds
@@ -446,7 +488,14 @@ def bench_classroom(
             t0 = time.monotonic()
             roster = asyncio.run(
                 _run_students(
-                    f"http://127.0.0.1:{port}/", students, minutes * 60, seed, invalid, tuple(interval), scratch
+                    f"http://127.0.0.1:{port}/",
+                    students,
+                    minutes * 60,
+                    seed,
+                    invalid,
+                    tuple(interval),
+                    scratch,
+                    proc.pid,
                 )
             )
             wall = time.monotonic() - t0
@@ -512,7 +561,100 @@ def bench_classroom(
     say(f"  server CPU per student     {cpu:.2f} CPU-s per minute ({cpu / 60:.1%} of a core)")
     say(
         f"  load generator CPU         {out['generator_cpu_s']:.0f} CPU-s over the run (Chromium and Playwright, on "
-        f"the same cores); machine load average at the end {out['load_average'][0]:.1f} (1 min), "
-        f"{os.cpu_count()} cores"
+        f"the same cores, at niceness {GENERATOR_NICE}); machine load average at the end "
+        f"{out['load_average'][0]:.1f} (1 min), {os.cpu_count()} cores"
     )
     return out
+
+
+# --------------------------------------------------------------------------- recorded measurements
+#: Where ``bench-classroom --record`` keeps its measurements for the book (one per class size).
+RECORDS = Path(__file__).parent / "data" / "classroom-bench.json"
+#: The figures of a run kept in a record (the rest of :func:`bench_classroom`'s result is per student).
+_RECORDED = (
+    "first",
+    "update",
+    "hit_rate",
+    "hits",
+    "misses",
+    "memory_gb",
+    "pss_gb",
+    "kernel_rss_mb",
+    "cpu_per_student",
+    "warmup_s",
+    "wall_s",
+    "slots",
+    "kernels_left",
+    "generator_cpu_s",
+)
+
+
+def record_of(out: dict, minutes: float, seed: int, invalid: int = 0) -> dict:
+    """A JSON-able record of one :func:`bench_classroom` run: its figures, the run and the machine."""
+    import platform
+    from datetime import UTC, datetime
+    from importlib.metadata import version
+
+    return dict(
+        students=len(out["students"]),
+        minutes=minutes,
+        seed=seed,
+        errors=len(out["errors"]),
+        **{name: out[name] for name in _RECORDED},
+        machine=dict(
+            cores=os.cpu_count(),
+            memory_gb=psutil.virtual_memory().total / 1e9,
+            python=platform.python_version(),
+            voila=version("voila"),
+            chromium=str(CHROMIUM),
+            load_average_at_end=out["load_average"][0],
+        ),
+        invalid=invalid,
+        command=(
+            f"python -m ueejam bench-classroom --students {len(out['students'])} --minutes {minutes:g} "
+            f"--seed {seed} --invalid {invalid}"
+        ),
+        date=datetime.now(UTC).isoformat(timespec="seconds"),
+    )
+
+
+def save_record(record: dict, path: str | Path = RECORDS) -> None:
+    """Add ``record`` to the records at ``path``, replacing the one of the same class size."""
+    import json
+
+    path = Path(path)
+    records = [r for r in load_records(path) if r["students"] != record["students"]] if path.is_file() else []
+    records = sorted([*records, record], key=lambda r: r["students"])
+    path.write_text(json.dumps(records, indent=1) + "\n")
+
+
+def load_records(path: str | Path = RECORDS) -> list[dict]:
+    """The recorded runs at ``path``, smallest class first."""
+    import json
+
+    return sorted(json.loads(Path(path).read_text()), key=lambda r: r["students"])
+
+
+def class_needs(record: dict, students: int, spare: int = SPARE_KERNELS) -> dict:
+    """What a class of ``students`` would need, scaled per student from one recorded run.
+
+    Memory is one kernel's resident size (the median kernel of the run) per student and
+    spare; the proportional size (shared pages counted once, as on one machine) gives the
+    lower figure. CPU is the run's server CPU-seconds per student-minute, as cores busy on
+    average; a re-solve wants one core for about a second at the time.
+
+    Returns
+    -------
+    dict
+        ``kernels``, ``memory_gb`` (resident), ``memory_pss_gb`` (proportional) and ``cores`` (average busy).
+    """
+    if isinstance(students, bool) or not isinstance(students, int) or students < 1:
+        raise ValueError(f"students must be an integer >= 1, got {students!r}")
+    kernels = students + spare
+    pss_per_kernel = record["pss_gb"] / (record["students"] + spare)
+    return dict(
+        kernels=kernels,
+        memory_gb=kernels * record["kernel_rss_mb"] / 1e3,
+        memory_pss_gb=kernels * pss_per_kernel,
+        cores=students * record["cpu_per_student"] / 60,
+    )
