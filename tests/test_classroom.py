@@ -429,5 +429,6 @@ def test_the_packaged_runs_are_complete():
     runs = load_records(RECORDS)
     assert len({r["students"] for r in runs}) == len(runs) >= 1
     for r in runs:
-        assert {"first", "update", "hit_rate", "errors", "memory_gb", "cpu_per_student", "machine", "date"} <= set(r)
+        read = {"first", "update", "update_settled", "hit_rate", "errors", "memory_gb", "cpu_per_student", "machine"}
+        assert read <= set(r)
         assert r["first"]["n"] >= 1 and r["update"]["n"] >= 1

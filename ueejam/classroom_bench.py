@@ -5,8 +5,10 @@
 loopback port with a fresh shared directory and one pre-started kernel per student plus
 :data:`SPARE_KERNELS`, waits until every kernel has run the notebook (the lecturer
 starts the server before the class), then lets N students arrive within the first
-:data:`ARRIVAL_S` seconds, each in a page of its own in one headless Chromium (Debian's
-``/usr/bin/chromium`` driven by Playwright; every request to another host is aborted).
+:data:`ARRIVAL_S` seconds, each in a page and a browser context of its own, in headless
+Chromiums of :data:`STUDENTS_PER_BROWSER` students each (Debian's ``/usr/bin/chromium``
+driven by Playwright, at niceness :data:`GENERATOR_NICE`; every request to another host
+is refused).
 Each student waits for the first figure, then every 10-30 s (seeded random) sets the
 flight time T or jammer 1's x or y to another value of a coarse grid (:data:`GRID`), as
 students dragging sliders with coarse steps, and waits for the updated figure. A
@@ -60,6 +62,11 @@ LOOPBACK_ONLY = "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE localhost, EXCLU
 #: browsers run on their own machines; here they share the server's cores, so the server's
 #: work goes first and the browsers take the cores it leaves.
 GENERATOR_NICE = 10
+#: Students per Chromium (each in a context of its own). In a class every student has a
+#: browser of their own; here one Chromium for 30 pages made its browser process, which
+#: carries every page's network and IPC, the bottleneck of the updates, and one Chromium
+#: per student took the machine's memory (about 250 MB each, 30 at once), so a few share one.
+STUDENTS_PER_BROWSER = 5
 #: Kernels started beyond one per student (a reload takes a fresh kernel).
 SPARE_KERNELS = 2
 #: Students arrive within this many seconds of the start (or the first third of a shorter run).
@@ -101,12 +108,13 @@ class Student:
 
     index: int
     first_s: float | None = None
+    first_at: float | None = None  # monotonic time of the first figure
     updates_s: list[float] = field(default_factory=list)
     update_done_at: list[float] = field(default_factory=list)  # monotonic time of each completed update
     invalid_at: float | None = None  # monotonic time the invalid setting showed its error
     left_at: float | None = None  # monotonic time the student closed the page
     errors: list[str] = field(default_factory=list)
-    console: list[str] = field(default_factory=list)  # the page's console errors and warnings, timed
+    console: list[str] = field(default_factory=list)  # the page's console errors and warnings, and its websockets
 
 
 def _tree(proc: psutil.Process) -> list[psutil.Process]:
@@ -277,7 +285,8 @@ async def _student(
         if state != "ready":
             st.errors.append(f"first figure: {await page.inner_text(_STATE)}")
             return
-        st.first_s = time.monotonic() - t0
+        st.first_at = time.monotonic()
+        st.first_s = st.first_at - t0
         if invalid:
             css, value, message = INVALID
             await _set_slider(page, css, value)
@@ -365,17 +374,21 @@ async def _run_students(
     async with async_playwright() as pw:
         # other hosts are refused by Chromium's resolver itself: no request handler in Python between
         # 30 pages and the server
-        browser = await pw.chromium.launch(
-            executable_path=str(CHROMIUM), headless=True, args=[*CHROMIUM_ARGS, LOOPBACK_ONLY], env=env
-        )
+        browsers = [
+            await pw.chromium.launch(
+                executable_path=str(CHROMIUM), headless=True, args=[*CHROMIUM_ARGS, LOOPBACK_ONLY], env=env
+            )
+            for _ in range(-(-students // STUDENTS_PER_BROWSER))
+        ]
         lower_priority(server_pid)  # the students' browsers would run on their own machines
         try:
-            # a browser context per student: one profile for all would share its 6 connections per host
+            # a browser context per student (one profile for all would share its 6 connections per host),
+            # and a few browsers, so that no one browser process carries every page
             end = time.monotonic() + seconds
             await asyncio.gather(
                 *(
                     _student(
-                        browser,
+                        browsers[st.index % len(browsers)],
                         url,
                         st,
                         arrivals[st.index],
@@ -388,7 +401,8 @@ async def _run_students(
                 )
             )
         finally:
-            await browser.close()
+            for browser in browsers:
+                await browser.close()
     return roster
 
 
@@ -437,7 +451,8 @@ def bench_classroom(
     Returns
     -------
     dict
-        ``first`` and ``update`` (dicts with n, median, p95, worst, in s), ``hit_rate``,
+        ``first`` and ``update`` (dicts with n, median, p95, worst, in s), ``update_settled``
+        (the changes made once every student had their first figure), ``hit_rate``,
         ``hits``, ``misses``, ``errors`` (list of str), ``memory_gb`` (RSS sum at the end),
         ``peak_memory_gb``, ``pss_gb``, ``kernel_rss_mb`` (median), ``cpu_per_student``
         (server CPU seconds per student per minute), ``warmup_s`` and ``students``
@@ -518,12 +533,18 @@ def bench_classroom(
     hits, misses = lookups1["hits"] - lookups0["hits"], lookups1["misses"] - lookups0["misses"]
     first = _stats([s.first_s for s in roster if s.first_s is not None])
     update = _stats([u for s in roster for u in s.updates_s])
+    # the changes made once every student had their first figure: no page still loading on these cores
+    settled_at = max((s.first_at for s in roster if s.first_at is not None), default=float("inf"))
+    update_settled = _stats(
+        [u for s in roster for u, done in zip(s.updates_s, s.update_done_at, strict=True) if done - u >= settled_at]
+    )
     errors = [f"student {s.index}: {e}" for s in roster for e in s.errors]
     missing = [s.index for s in roster if s.first_s is None]
     cpu = (sampler.server_cpu_s - sampler._server0) / students / (wall / 60)
     out = dict(
         first=first,
         update=update,
+        update_settled=update_settled,
         hits=hits,
         misses=misses,
         hit_rate=hits / (hits + misses) if hits + misses else float("nan"),
@@ -541,7 +562,11 @@ def bench_classroom(
         slots=settings.slots,
     )
     say(f"\n{students} students, {wall:.0f} s:")
-    for name, st in (("time to first figure", first), ("change to updated figure", update)):
+    for name, st in (
+        ("time to first figure", first),
+        ("change to updated figure", update),
+        ("  once every page had loaded", update_settled),
+    ):
         say(
             f"  {name:<26} median {st['median']:.2f} s, p95 {st['p95']:.2f} s, worst {st['worst']:.2f} s "
             f"({st['n']} measured)"
@@ -574,6 +599,7 @@ RECORDS = Path(__file__).parent / "data" / "classroom-bench.json"
 _RECORDED = (
     "first",
     "update",
+    "update_settled",
     "hit_rate",
     "hits",
     "misses",
