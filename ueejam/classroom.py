@@ -47,8 +47,8 @@ NOTEBOOK = Path(__file__).resolve().parents[1] / "notebooks" / "explorer-app.ipy
 #: Addresses that only this machine can reach.
 LOOPBACK = ("127.0.0.1", "localhost", "::1")
 #: A kernel whose page is gone (its websocket closed) is shut down after this many idle
-#: seconds (counted from when it left the pool at the earliest: :mod:`ueejam.voila_kernels`);
-#: a connected kernel is never culled. This is what frees the kernel of a closed
+#: seconds; a connected kernel is never culled, nor one handed to a page that has not
+#: connected yet (:mod:`ueejam.voila_kernels`). This is what frees the kernel of a closed
 #: tab: Voila's own "shut down on unload" request is refused by this Voila and
 #: jupyter_server (403, "'_xsrf' argument missing from POST").
 CULL_IDLE_S = 120

@@ -25,6 +25,7 @@ time per student.
 from __future__ import annotations
 
 import asyncio
+import json
 import os
 import random
 import socket
@@ -573,6 +574,8 @@ def bench_classroom(
         )
     say(f"  cache hit rate             {out['hit_rate']:.0%} ({hits} hits, {misses} solves)")
     say(f"  errors                     {len(errors)}" + "".join(f"\n    {e}" for e in errors[:20]))
+    for failed in [st for st in roster if st.errors][:3]:  # what the first failing pages logged
+        say(f"  student {failed.index}'s page logged:" + "".join(f"\n    {line}" for line in failed.console[-8:]))
     if missing:
         say(f"  no first figure            students {missing}")
     say(
@@ -646,8 +649,6 @@ def record_of(out: dict, minutes: float, seed: int, invalid: int = 0) -> dict:
 
 def save_record(record: dict, path: str | Path = RECORDS) -> None:
     """Add ``record`` to the records at ``path``, replacing the one of the same class size."""
-    import json
-
     path = Path(path)
     records = [r for r in load_records(path) if r["students"] != record["students"]] if path.is_file() else []
     records = sorted([*records, record], key=lambda r: r["students"])
@@ -656,8 +657,6 @@ def save_record(record: dict, path: str | Path = RECORDS) -> None:
 
 def load_records(path: str | Path = RECORDS) -> list[dict]:
     """The recorded runs at ``path``, smallest class first."""
-    import json
-
     return sorted(json.loads(Path(path).read_text()), key=lambda r: r["students"])
 
 
