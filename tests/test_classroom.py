@@ -342,6 +342,20 @@ def test_the_server_preheats_a_pool_culls_and_shares_one_directory(tmp_path):
     assert env["PYTHONPATH"].split(os.pathsep)[0] == str(os.path.dirname(os.path.dirname(package.__file__)))
 
 
+def test_a_pool_kernel_waits_for_its_notebook_s_output_and_fails_loudly_past_the_wait(tmp_path):
+    """Voila's 4 s wait for a cell's last output lost outputs while a whole pool started on two
+    cores (pages with no widgets); the server waits IOPUB_TIMEOUT_S and then fails the cell."""
+    from voila.execute import VoilaExecutor
+
+    from ueejam.classroom import IOPUB_TIMEOUT_S
+
+    argv = ServerSettings(directory=tmp_path / "class").argv()
+    assert f"--VoilaExecutor.iopub_timeout={IOPUB_TIMEOUT_S:g}" in argv
+    assert "--VoilaExecutor.raise_on_iopub_timeout=True" in argv
+    assert IOPUB_TIMEOUT_S > VoilaExecutor.iopub_timeout.default_value  # longer than Voila's own wait
+    assert {"iopub_timeout", "raise_on_iopub_timeout"} <= set(VoilaExecutor.class_traits(config=True))
+
+
 @pytest.mark.parametrize(
     "field, value, message",
     [
@@ -432,3 +446,45 @@ def test_the_packaged_runs_are_complete():
         read = {"first", "update", "update_settled", "hit_rate", "errors", "memory_gb", "cpu_per_student", "machine"}
         assert read <= set(r)
         assert r["first"]["n"] >= 1 and r["update"]["n"] >= 1
+
+
+def test_the_bench_counts_the_server_s_errors_not_its_warnings():
+    from ueejam.classroom_bench import server_log_errors
+
+    log = "\n".join(
+        [
+            "[Voila] WARNING | Notebook explorer-app.ipynb is not trusted",
+            "[Voila] WARNING | Timeout waiting for IOPub output",
+            "[Voila] ERROR | Uncaught exception GET /api/kernels/x",
+            "Traceback (most recent call last):",
+            "[Voila] Using pre-heated kernel: 1234 for explorer-app.ipynb",
+        ]
+    )
+    assert server_log_errors(log) == [
+        "[Voila] WARNING | Timeout waiting for IOPub output",
+        "[Voila] ERROR | Uncaught exception GET /api/kernels/x",
+        "Traceback (most recent call last):",
+    ]
+
+
+@pytest.mark.skipif(not os.path.exists("/proc/self/autogroup"), reason="Linux without sched_autogroup")
+def test_the_generator_s_own_sessions_are_lowered_and_the_server_s_is_not():
+    """A browser in a session of its own has an autogroup of its own, where a process's niceness
+    does not count against the server: lower_priority lowers that group, not the server's."""
+    from ueejam.classroom_bench import GENERATOR_NICE, _autogroup, lower_priority
+
+    sleep = [sys.executable, "-c", "import time; time.sleep(60)"]
+    server = subprocess.Popen(sleep)
+    browser = subprocess.Popen(sleep, start_new_session=True)  # as Playwright starts Chromium
+    try:
+        assert _autogroup(browser.pid) != _autogroup(server.pid) == _autogroup(os.getpid())
+        before = open(f"/proc/{server.pid}/autogroup").read()
+        lower_priority(server.pid)
+        assert open(f"/proc/{browser.pid}/autogroup").read().split()[-1] == str(GENERATOR_NICE)
+        assert os.getpriority(os.PRIO_PROCESS, browser.pid) == GENERATOR_NICE
+        assert open(f"/proc/{server.pid}/autogroup").read() == before  # the server's group (and ours) untouched
+        assert os.getpriority(os.PRIO_PROCESS, server.pid) == 0
+    finally:
+        for p in (server, browser):
+            p.kill()
+            p.wait()

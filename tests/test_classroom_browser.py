@@ -26,6 +26,10 @@ def test_a_short_class_in_chromium():
     students = out["students"]
     assert all(s.first_s is not None for s in students)
     assert all(len(s.updates_s) >= 1 for s in students)
+    for s in students:  # the kernel's part is within the page's time, which is within the bench's (from Enter)
+        assert len(s.updates_page_s) == len(s.updates_kernel_s) == len(s.updates_s)
+        for kernel, page, seen in zip(s.updates_kernel_s, s.updates_page_s, s.updates_s, strict=True):
+            assert 0 < kernel < page <= seen + 0.05
     refused = students[0]
     assert refused.invalid_at is not None
     for other in students[1:]:

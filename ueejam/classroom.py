@@ -55,6 +55,12 @@ CULL_IDLE_S = 120
 #: Seconds before Voila replaces a pool kernel a student took: a lesson, so that starting
 #: replacements never competes with the students' solves (size the pool to the class).
 REFILL_AFTER_S = 4 * 3600
+#: Seconds Voila waits for a cell's last output when it runs the notebook in a pool kernel.
+#: Voila's default (4 s, nbclient's) is too short while a whole pool starts at once on a
+#: few cores: a cell whose output came later was rendered without it, and that kernel's
+#: student got a page with no widgets and no error. Past this time the cell fails
+#: (``raise_on_iopub_timeout``), so a late output is an error on the page, not a blank one.
+IOPUB_TIMEOUT_S = 300
 #: One thread per kernel for numpy's and the solver's libraries: the queue, not the
 #: libraries, decides how many cores are busy.
 _THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "RAYON_NUM_THREADS")
@@ -318,6 +324,11 @@ class ServerSettings:
             # a kernel handed to a page is not culled before the page connects (see ueejam.voila_kernels)
             "--VoilaConfiguration.multi_kernel_manager_class=ueejam.voila_kernels.ClassKernelManager",
             "--VoilaConfiguration.show_tracebacks=False",
+            # kernels talk over Unix sockets in Voila's private runtime directory: no TCP ports, which
+            # a pool starting at once raced for ("Address already in use"), and none other users can reach
+            "--KernelManager.transport=ipc",
+            f"--VoilaExecutor.iopub_timeout={IOPUB_TIMEOUT_S:g}",
+            "--VoilaExecutor.raise_on_iopub_timeout=True",
         ]
 
     def environment(self, base: dict | None = None) -> dict[str, str]:

@@ -12,14 +12,18 @@ is refused).
 Each student waits for the first figure, then every 10-30 s (seeded random) sets the
 flight time T or jammer 1's x or y to another value of a coarse grid (:data:`GRID`), as
 students dragging sliders with coarse steps, and waits for the updated figure. A
-student who has made no change when the time is up makes one then.
+student who has made no change when the time is up makes one then. A change is typed
+into the slider's readout and made with Enter (as a dragged slider makes it when
+released): the update is timed from that Enter to the new figure and its status line,
+as Playwright sees them and by the page's own clock, and the kernel's part of it (the
+class's queue, the solve and the figure) is read off the status line.
 
 Printed and returned: time to first figure and time from a change to the updated figure
 (median, 95th percentile, worst), the class's cache hit rate over the run, errors (an
-error state, a timeout, a script error or a traceback on a page), the server's memory at
-the end and at its peak (the sum of the resident set sizes of the server and its
-kernels, and their proportional set size, which counts shared pages once), and its CPU
-time per student.
+error state, a timeout, a script error or a traceback on a page, and the lines of the
+server's log in :data:`SERVER_LOG_ERRORS`), the server's memory at the end and at its
+peak (the sum of the resident set sizes of the server and its kernels, and their
+proportional set size, which counts shared pages once), and its CPU time per student.
 """
 
 from __future__ import annotations
@@ -28,6 +32,7 @@ import asyncio
 import json
 import os
 import random
+import re
 import socket
 import statistics
 import tempfile
@@ -86,6 +91,8 @@ INVALID = ("ueejam-T", 6.0, "T is too short")
 CULL_S = 20.0
 #: Seconds a page may take for its first figure, and a change for its update, before it counts as an error.
 FIRST_TIMEOUT_S, UPDATE_TIMEOUT_S = 180.0, 120.0
+#: Lines of the server's log that mean a page was served wrong or a kernel failed; each counts as an error.
+SERVER_LOG_ERRORS = ("Timeout waiting for IOPub output", "ERROR |", "Traceback (most recent call last)")
 _STATE = ".ueejam-status .ueejam-state"
 _STATE_JS = """([gen, notSrc]) => {
     const el = document.querySelector('.ueejam-status .ueejam-state');
@@ -94,6 +101,29 @@ _STATE_JS = """([gen, notSrc]) => {
     if (el.dataset.state === 'error') return 'error';
     if (el.dataset.state !== 'ready') return false;
     return img && img.complete && img.naturalWidth > 0 && img.src !== notSrc ? 'ready' : false;
+}"""
+#: Installed in every page before its scripts run: the page's own clock (``performance.now()``, ms) at
+#: each Enter (a slider's typed value is committed), each figure loaded (by ``src``) and each status
+#: line shown (by generation and state).
+_CLOCK_JS = """(() => {
+    const t = window.__ueejamClock = {enter: null, img: {}, status: {}};
+    document.addEventListener('keydown', e => { if (e.key === 'Enter') t.enter = performance.now(); }, true);
+    document.addEventListener('load', e => {
+        const el = e.target;
+        if (el.classList && el.classList.contains('ueejam-figure')) t.img[el.src] = performance.now();
+    }, true);
+    new MutationObserver(() => {
+        const el = document.querySelector('.ueejam-status .ueejam-state');
+        const key = el && el.dataset.generation + ':' + el.dataset.state;
+        if (key && !(key in t.status)) t.status[key] = performance.now();
+    }).observe(document, {childList: true, subtree: true});
+})()"""
+#: An update by the page's clock (s, from the last Enter to its figure and status line both shown),
+#: and the kernel's part of it (the status line's ``data-seconds``).
+_CLOCK_READ_JS = """([gen, src]) => {
+    const t = window.__ueejamClock;
+    const el = document.querySelector('.ueejam-status .ueejam-state');
+    return [(Math.max(t.status[gen + ':ready'], t.img[src]) - t.enter) / 1000, Number(el.dataset.seconds)];
 }"""
 
 
@@ -110,7 +140,9 @@ class Student:
     index: int
     first_s: float | None = None
     first_at: float | None = None  # monotonic time of the first figure
-    updates_s: list[float] = field(default_factory=list)
+    updates_s: list[float] = field(default_factory=list)  # from the Enter that commits a change to its figure
+    updates_page_s: list[float] = field(default_factory=list)  # the same by the page's own clock
+    updates_kernel_s: list[float] = field(default_factory=list)  # the kernel's part: queue, solve and figure
     update_done_at: list[float] = field(default_factory=list)  # monotonic time of each completed update
     invalid_at: float | None = None  # monotonic time the invalid setting showed its error
     left_at: float | None = None  # monotonic time the student closed the page
@@ -235,12 +267,15 @@ def wait_until_warm(proc, port: int, kernels: int, results: ClassResults, timeou
             time.sleep(1.0)
 
 
-async def _set_slider(page, css: str, value: float) -> None:
+async def _set_slider(page, css: str, value: float) -> float:
+    """Type ``value`` into a slider's readout and commit it with Enter; returns the monotonic time of the Enter."""
     readout = page.locator(f".{css} .widget-readout").first
     await readout.click()
     await page.keyboard.press("Control+A")
     await page.keyboard.type(f"{value:g}")
+    t = time.monotonic()
     await page.keyboard.press("Enter")
+    return t
 
 
 async def _slider_value(page, css: str) -> float:
@@ -267,6 +302,7 @@ async def _student(
 ) -> None:
     await asyncio.sleep(arrive_s)
     context = await browser.new_context(viewport={"width": 1400, "height": 1000})  # a browser of its own
+    await context.add_init_script(_CLOCK_JS)
     page = await context.new_page()
     page.on("pageerror", lambda exc: st.errors.append(f"script error: {exc}"))
     t_open = time.monotonic()
@@ -278,7 +314,25 @@ async def _student(
             else None
         ),
     )
-    page.on("websocket", lambda ws: st.console.append(f"{time.monotonic() - t_open:6.1f} s websocket {ws.url}"))
+    frames = {"sent": 0, "received": 0, "last": ""}  # the kernel's websocket: what a stalled page last heard
+
+    def frame(kind: str, payload: str | bytes) -> None:
+        frames[kind] += 1
+        text = payload if isinstance(payload, str) else payload.decode("utf-8", "replace")
+        m = re.search(r'"msg_type":\s*"([a-z_]+)"', text)
+        frames["last"] = f"{time.monotonic() - t_open:.1f} s: {kind} {m.group(1) if m else f'{len(text)} bytes'}"
+
+    def websocket(ws) -> None:
+        st.console.append(f"{time.monotonic() - t_open:6.1f} s websocket {ws.url}")
+        ws.on("framesent", lambda p: frame("sent", p))
+        ws.on("framereceived", lambda p: frame("received", p))
+        ws.on("close", lambda _ws: st.console.append(f"{time.monotonic() - t_open:6.1f} s websocket closed"))
+
+    page.on("websocket", websocket)
+    pending: dict = {}  # requests in flight -> when they started: what a page that never loads waits for
+    page.on("request", lambda r: pending.__setitem__(r, time.monotonic() - t_open))
+    page.on("requestfinished", lambda r: pending.pop(r, None))
+    page.on("requestfailed", lambda r: pending.pop(r, None))
     try:
         t0 = time.monotonic()
         await page.goto(url, timeout=FIRST_TIMEOUT_S * 1000)
@@ -309,17 +363,21 @@ async def _student(
             css = rng.choice(sorted(GRID))
             current = await _slider_value(page, css)
             value = rng.choice([v for v in GRID[css] if abs(v - current) > 1e-9])
-            t1 = time.monotonic()
-            await _set_slider(page, css, value)
+            t1 = await _set_slider(page, css, value)
             state, gen, src = await _wait_state(page, gen, src, UPDATE_TIMEOUT_S)
             if state != "ready":
                 st.errors.append(f"update: {await page.inner_text(_STATE)}")
                 break
-            st.updates_s.append(time.monotonic() - t1)
             st.update_done_at.append(time.monotonic())
+            st.updates_s.append(st.update_done_at[-1] - t1)
+            page_s, kernel_s = await page.evaluate(_CLOCK_READ_JS, [gen, src])
+            st.updates_page_s.append(page_s)
+            st.updates_kernel_s.append(kernel_s)
         if "Traceback" in await page.inner_text("body"):
             st.errors.append("a traceback on the page")
     except Exception as exc:  # a timeout or a closed page: this student's error, the others go on
+        st.console.extend(f"{t:6.1f} s still waiting for {r.method} {r.url[:200]}" for r, t in pending.items())
+        st.console.append(f"websocket: {frames['sent']} frames sent, {frames['received']} in, last {frames['last']}")
         try:
             status = await page.locator(_STATE).inner_text(timeout=5_000)
         except Exception:
@@ -330,13 +388,26 @@ async def _student(
         await context.close()  # the tab closes: its websocket too, and Voila culls the kernel
 
 
+def _autogroup(pid: int) -> str | None:
+    """The scheduler's autogroup of a process (Linux with ``sched_autogroup``), or None."""
+    try:
+        return Path(f"/proc/{pid}/autogroup").read_text().split()[0]
+    except (OSError, IndexError):
+        return None
+
+
 def lower_priority(server_pid: int, niceness: int = GENERATOR_NICE) -> int:
     """Renice the load generator: this process's children outside the server's tree; returns how many.
 
     Chromium's renderers are forked from its zygote, reniced here, so pages opened later
-    inherit the niceness.
+    inherit the niceness. Each Chromium runs in a session of its own, and so, where Linux
+    groups the scheduler's tasks by session (``sched_autogroup``), in an autogroup of its
+    own, where a process's niceness counts only against the rest of its group: each
+    Chromium would get as much CPU as the whole server. So the autogroup of every
+    generator process outside the server's is given the niceness too.
     """
     server = {p.pid for p in _tree(psutil.Process(server_pid))}
+    server_group = _autogroup(server_pid)
     count = 0
     for p in psutil.Process().children(recursive=True):
         if p.pid in server:
@@ -346,6 +417,12 @@ def lower_priority(server_pid: int, niceness: int = GENERATOR_NICE) -> int:
             count += 1
         except (psutil.NoSuchProcess, psutil.AccessDenied):
             continue
+        group = _autogroup(p.pid)
+        if group is not None and group != server_group:
+            try:
+                Path(f"/proc/{p.pid}/autogroup").write_text(str(niceness))
+            except OSError:
+                continue
     return count
 
 
@@ -407,6 +484,11 @@ async def _run_students(
     return roster
 
 
+def server_log_errors(log: str) -> list[str]:
+    """The lines of a server's log that report an error (:data:`SERVER_LOG_ERRORS`)."""
+    return [line.strip() for line in log.splitlines() if any(mark in line for mark in SERVER_LOG_ERRORS)]
+
+
 def _stats(values: list[float]) -> dict:
     if not values:
         return dict(n=0, median=float("nan"), p95=float("nan"), worst=float("nan"))
@@ -453,7 +535,8 @@ def bench_classroom(
     -------
     dict
         ``first`` and ``update`` (dicts with n, median, p95, worst, in s), ``update_settled``
-        (the changes made once every student had their first figure), ``hit_rate``,
+        (the changes made once every student had their first figure), ``update_page`` (the
+        updates by the page's clock), ``update_kernel`` (their kernel's part), ``hit_rate``,
         ``hits``, ``misses``, ``errors`` (list of str), ``memory_gb`` (RSS sum at the end),
         ``peak_memory_gb``, ``pss_gb``, ``kernel_rss_mb`` (median), ``cpu_per_student``
         (server CPU seconds per student per minute), ``warmup_s`` and ``students``
@@ -531,21 +614,26 @@ def bench_classroom(
             finally:
                 stop_server(proc)
         lookups1 = results.lookups()
+        server_errors = server_log_errors(log_file.read_text())
     hits, misses = lookups1["hits"] - lookups0["hits"], lookups1["misses"] - lookups0["misses"]
     first = _stats([s.first_s for s in roster if s.first_s is not None])
     update = _stats([u for s in roster for u in s.updates_s])
+    update_page = _stats([u for s in roster for u in s.updates_page_s])
+    update_kernel = _stats([u for s in roster for u in s.updates_kernel_s])
     # the changes made once every student had their first figure: no page still loading on these cores
     settled_at = max((s.first_at for s in roster if s.first_at is not None), default=float("inf"))
     update_settled = _stats(
         [u for s in roster for u, done in zip(s.updates_s, s.update_done_at, strict=True) if done - u >= settled_at]
     )
-    errors = [f"student {s.index}: {e}" for s in roster for e in s.errors]
+    errors = [f"student {s.index}: {e}" for s in roster for e in s.errors] + [f"server: {e}" for e in server_errors]
     missing = [s.index for s in roster if s.first_s is None]
     cpu = (sampler.server_cpu_s - sampler._server0) / students / (wall / 60)
     out = dict(
         first=first,
         update=update,
         update_settled=update_settled,
+        update_page=update_page,
+        update_kernel=update_kernel,
         hits=hits,
         misses=misses,
         hit_rate=hits / (hits + misses) if hits + misses else float("nan"),
@@ -567,6 +655,8 @@ def bench_classroom(
         ("time to first figure", first),
         ("change to updated figure", update),
         ("  once every page had loaded", update_settled),
+        ("  by the page's clock", update_page),
+        ("  the kernel's part", update_kernel),
     ):
         say(
             f"  {name:<26} median {st['median']:.2f} s, p95 {st['p95']:.2f} s, worst {st['worst']:.2f} s "
@@ -603,6 +693,8 @@ _RECORDED = (
     "first",
     "update",
     "update_settled",
+    "update_page",
+    "update_kernel",
     "hit_rate",
     "hits",
     "misses",

@@ -346,13 +346,14 @@ class ExplorerApp:
             if s.M and s.jammer_radii[0] > 0:
                 jammers += f" within {s.jammer_radii[0]:g} m"
             text = f"ready: T = {s.T:g} s, dt = {s.dt:g} s, {jammers}; {outcome.seconds:.1f} s"
-            self._set_status("ready", generation, text + (f", {outcome.message}" if outcome.message else ""))
+            message = text + (f", {outcome.message}" if outcome.message else "")
+            self._set_status("ready", generation, message, seconds=outcome.seconds)
         else:
             self._set_status(
                 "error", generation, f"not solved: {outcome.message}. The last good result stays on screen."
             )
 
-    def _set_status(self, state: str, generation: int, text: str) -> None:
+    def _set_status(self, state: str, generation: int, text: str, seconds: float | None = None) -> None:
         self._state, self._message = state, text
         if state not in ("solving", "queued"):
             self.figure_box.remove_class("ueejam-stale")
@@ -360,8 +361,9 @@ class ExplorerApp:
             state
         ]
         icon = {"idle": "·", "queued": "⌛", "solving": "⏳", "ready": "✔", "error": "⚠"}[state]
+        took = "" if seconds is None else f' data-seconds="{seconds:.3f}"'  # the kernel's time, for the bench
         self.status.value = (
-            f'<div class="ueejam-state" data-state="{state}" data-generation="{generation}" '
+            f'<div class="ueejam-state" data-state="{state}" data-generation="{generation}"{took} '
             f'style="color: {color}">{icon} {html.escape(text)}</div>'
         )
 
