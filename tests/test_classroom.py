@@ -443,7 +443,17 @@ def test_the_packaged_runs_are_complete():
     runs = load_records(RECORDS)
     assert len({r["students"] for r in runs}) == len(runs) >= 1
     for r in runs:
-        read = {"first", "update", "update_settled", "hit_rate", "errors", "memory_gb", "cpu_per_student", "machine"}
+        read = {
+            "first",
+            "update",
+            "update_settled",
+            "update_kernel",
+            "hit_rate",
+            "errors",
+            "memory_gb",
+            "cpu_per_student",
+        }
+        read |= {"machine", "warmup_s", "kernel_rss_mb", "pss_gb", "date", "minutes"}
         assert read <= set(r)
         assert r["first"]["n"] >= 1 and r["update"]["n"] >= 1
 
