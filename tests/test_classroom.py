@@ -331,6 +331,7 @@ def test_the_server_preheats_a_pool_culls_and_shares_one_directory(tmp_path):
         "--MappingKernelManager.cull_connected=False",
         "--VoilaConfiguration.show_tracebacks=False",
         "--VoilaConfiguration.multi_kernel_manager_class=ueejam.voila_kernels.ClassKernelManager",
+        "--KernelManager.transport=ipc",  # Unix sockets: no TCP ports for a pool to race for
     ):
         assert flag in argv
     assert any(a.startswith("--MappingKernelManager.cull_idle_timeout=") for a in argv)
@@ -443,17 +444,8 @@ def test_the_packaged_runs_are_complete():
     runs = load_records(RECORDS)
     assert len({r["students"] for r in runs}) == len(runs) >= 1
     for r in runs:
-        read = {
-            "first",
-            "update",
-            "update_settled",
-            "update_kernel",
-            "hit_rate",
-            "errors",
-            "memory_gb",
-            "cpu_per_student",
-        }
-        read |= {"machine", "warmup_s", "kernel_rss_mb", "pss_gb", "date", "minutes"}
+        read = {"first", "update", "update_settled", "update_kernel", "hit_rate", "errors", "memory_gb"}
+        read |= {"cpu_per_student", "machine", "warmup_s", "kernel_rss_mb", "pss_gb", "date", "minutes"}
         assert read <= set(r)
         assert r["first"]["n"] >= 1 and r["update"]["n"] >= 1
 
