@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import asyncio
 import json
+import math
 import os
 import random
 import re
@@ -39,6 +40,7 @@ import tempfile
 import threading
 import time
 import urllib.parse
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -368,9 +370,13 @@ async def _student(
             if state != "ready":
                 st.errors.append(f"update: {await page.inner_text(_STATE)}")
                 break
-            st.update_done_at.append(time.monotonic())
-            st.updates_s.append(st.update_done_at[-1] - t1)
+            done = time.monotonic()
             page_s, kernel_s = await page.evaluate(_CLOCK_READ_JS, [gen, src])
+            if not (math.isfinite(page_s) and math.isfinite(kernel_s)):  # a missed Enter, figure or status line
+                st.errors.append(f"update not timed on the page (page clock {page_s}, kernel {kernel_s})")
+                break
+            st.update_done_at.append(done)
+            st.updates_s.append(done - t1)
             st.updates_page_s.append(page_s)
             st.updates_kernel_s.append(kernel_s)
         if "Traceback" in await page.inner_text("body"):
@@ -407,7 +413,7 @@ def lower_priority(server_pid: int, niceness: int = GENERATOR_NICE) -> int:
     generator process outside the server's is given the niceness too.
     """
     server = {p.pid for p in _tree(psutil.Process(server_pid))}
-    server_group = _autogroup(server_pid)
+    lowered = {_autogroup(server_pid)}  # the server's group is never lowered; None: no autogroups
     count = 0
     for p in psutil.Process().children(recursive=True):
         if p.pid in server:
@@ -418,11 +424,12 @@ def lower_priority(server_pid: int, niceness: int = GENERATOR_NICE) -> int:
         except (psutil.NoSuchProcess, psutil.AccessDenied):
             continue
         group = _autogroup(p.pid)
-        if group is not None and group != server_group:
+        if group not in lowered and group is not None:
             try:
                 Path(f"/proc/{p.pid}/autogroup").write_text(str(niceness))
-            except OSError:
-                continue
+            except OSError as exc:
+                warnings.warn(f"could not lower the scheduler group {group} of the load generator: {exc}", stacklevel=2)
+            lowered.add(group)
     return count
 
 
