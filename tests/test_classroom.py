@@ -425,6 +425,32 @@ def test_recorded_runs_replace_the_run_of_the_same_class_size(tmp_path):
     assert runs[1]["errors"] == 0
 
 
+def _run(students: int, first_p95: float, errors: int = 0) -> dict:
+    """One bench run's result as :func:`bench_classroom` returns it, with made-up figures."""
+    from ueejam.classroom_bench import _RECORDED
+
+    out = {name: float(i) for i, name in enumerate(_RECORDED)}
+    out["first"] = dict(n=students, median=first_p95 / 2, p95=first_p95, worst=first_p95 + 1)
+    return {**out, "students": [None] * students, "errors": ["e"] * errors, "load_average": (1.0, 1.0, 1.0)}
+
+
+def test_a_record_keeps_every_run_and_the_figures_of_its_median_run():
+    from ueejam.classroom_bench import record_of
+
+    record = record_of([_run(30, 23.3), _run(30, 14.8, errors=1), _run(30, 16.3)], 3.0, 0)
+    assert record["median_run"] == 2 and record["first"]["p95"] == 16.3
+    assert [r["first"]["p95"] for r in record["runs"]] == [23.3, 14.8, 16.3]
+    assert record["errors"] == 1  # of all runs, not only the median one
+    assert record["command"].endswith("--repeat 3")
+    two = record_of([_run(10, 2.0), _run(10, 3.0)], 3.0, 0)
+    assert two["first"]["p95"] == 3.0  # of two, the slower
+    assert record_of(_run(10, 2.0), 3.0, 0)["runs"][0]["first"]["p95"] == 2.0
+    with pytest.raises(ValueError, match="one or more runs of one class size"):
+        record_of([_run(10, 2.0), _run(20, 2.0)], 3.0, 0)
+    with pytest.raises(ValueError, match="one or more runs of one class size"):
+        record_of([], 3.0, 0)
+
+
 def test_a_class_of_200_is_scaled_per_student_from_a_run():
     from ueejam.classroom_bench import SPARE_KERNELS, class_needs
 
@@ -446,8 +472,10 @@ def test_the_packaged_runs_are_complete():
     for r in runs:
         read = {"first", "update", "update_settled", "update_kernel", "hit_rate", "errors", "memory_gb"}
         read |= {"cpu_per_student", "machine", "warmup_s", "kernel_rss_mb", "pss_gb", "date", "minutes"}
+        read |= {"runs", "median_run"}
         assert read <= set(r)
         assert r["first"]["n"] >= 1 and r["update"]["n"] >= 1
+        assert r["runs"][r["median_run"]]["first"] == r["first"]
 
 
 def test_the_bench_counts_the_server_s_errors_not_its_warnings():

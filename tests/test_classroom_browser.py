@@ -11,10 +11,12 @@ never asserted here.
 
 from __future__ import annotations
 
+import json
+
 import pytest
 from browser_support import require_chromium
 
-from ueejam.classroom_bench import SPARE_KERNELS, bench_classroom
+from ueejam.classroom_bench import SPARE_KERNELS, bench_classroom, record_of
 
 pytestmark = pytest.mark.browser
 
@@ -37,3 +39,6 @@ def test_a_short_class_in_chromium():
     assert any(done > refused.invalid_at for done in refused.update_done_at)  # and that page recovered
     assert out["hits"] + out["misses"] >= 4
     assert out["kernels_left"] <= SPARE_KERNELS  # closed tabs shut their kernels down
+    record = json.loads(json.dumps(record_of(out, 0.5, 0, invalid=1)))  # what --record keeps, as it keeps it
+    assert record["students"] == 3 and record["errors"] == 0
+    assert record["runs"][0]["first"] == record["first"] == pytest.approx(out["first"], rel=1e-12)

@@ -421,6 +421,12 @@ def add_commands(sub, positive_int: Callable[[str], int]) -> None:
     p.add_argument("--invalid", type=int, default=0, help="students who first try an invalid T (default 0)")
     p.add_argument("--slots", type=positive_int, default=None, help="solves at a time (default: one per CPU core)")
     p.add_argument(
+        "--repeat",
+        type=positive_int,
+        default=1,
+        help="runs of the same class, one after the other (default 1): a shared machine's noise shows as their spread",
+    )
+    p.add_argument(
         "--record",
         nargs="?",
         const="",
@@ -446,11 +452,23 @@ def _cmd_classroom(args) -> int:
 def _cmd_bench_classroom(args) -> int:
     from .classroom_bench import RECORDS, bench_classroom, record_of, save_record
 
-    out = bench_classroom(
-        students=args.students, minutes=args.minutes, seed=args.seed, invalid=args.invalid, slots=args.slots
-    )
+    outs = []
+    for run in range(args.repeat):
+        if args.repeat > 1:
+            print(f"\nrun {run + 1} of {args.repeat}")
+        outs.append(
+            bench_classroom(
+                students=args.students, minutes=args.minutes, seed=args.seed, invalid=args.invalid, slots=args.slots
+            )
+        )
+    record = record_of(outs, args.minutes, args.seed, args.invalid)
+    if args.repeat > 1:
+        print(f"\n{args.repeat} runs of {args.students} students (p95 of each run, s):")
+        for name, label in (("first", "time to first figure"), ("update", "change to updated figure")):
+            print(f"  {label:<26} " + ", ".join(f"{r[name]['p95']:.2f}" for r in record["runs"]))
+        print(f"  errors                     {record['errors']}; the median run is run {record['median_run'] + 1}")
     if args.record is not None:
         path = Path(args.record) if args.record else RECORDS
-        save_record(record_of(out, args.minutes, args.seed, args.invalid), path)
+        save_record(record, path)
         print(f"recorded in {path}")
-    return 1 if out["errors"] else 0
+    return 1 if record["errors"] else 0

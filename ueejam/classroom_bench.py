@@ -41,6 +41,7 @@ import threading
 import time
 import urllib.parse
 import warnings
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -277,6 +278,9 @@ async def _set_slider(page, css: str, value: float) -> float:
     await page.keyboard.type(f"{value:g}")
     t = time.monotonic()
     await page.keyboard.press("Enter")
+    # and leaves the field, as a dragged slider would: a caret left blinking in 30 pages repaints
+    # them all twice a second, work a student's own laptop does in a class, not these shared cores
+    await readout.evaluate("el => el.blur()")
     return t
 
 
@@ -693,7 +697,7 @@ def bench_classroom(
 
 
 # --------------------------------------------------------------------------- recorded measurements
-#: Where ``bench-classroom --record`` keeps its measurements for the book (one per class size).
+#: Where ``bench-classroom --record`` keeps its measurements for the book (one record per class size).
 RECORDS = Path(__file__).parent / "data" / "classroom-bench.json"
 #: The figures of a run kept in a record (the rest of :func:`bench_classroom`'s result is per student).
 _RECORDED = (
@@ -717,30 +721,47 @@ _RECORDED = (
 )
 
 
-def record_of(out: dict, minutes: float, seed: int, invalid: int = 0) -> dict:
-    """A JSON-able record of one :func:`bench_classroom` run: its figures, the run and the machine."""
+def _run_figures(out: dict) -> dict:
+    """The figures of one :func:`bench_classroom` run that a record keeps."""
+    return dict(errors=len(out["errors"]), **{name: out[name] for name in _RECORDED})
+
+
+def record_of(outs: dict | Sequence[dict], minutes: float, seed: int, invalid: int = 0) -> dict:
+    """A JSON-able record of repeated :func:`bench_classroom` runs of one class: figures, runs and machine.
+
+    The record's figures are those of its median run by time to first figure (p95; of an
+    even number of runs, the slower of the middle two), ``runs`` has every run's figures,
+    and ``errors`` counts the errors of all runs.
+    """
     import platform
     from datetime import UTC, datetime
     from importlib.metadata import version
 
+    outs = [outs] if isinstance(outs, dict) else list(outs)
+    if not outs or len({len(o["students"]) for o in outs}) != 1:
+        raise ValueError(f"record_of needs one or more runs of one class size, got {len(outs)} run(s)")
+    runs = [_run_figures(o) for o in outs]
+    median = sorted(range(len(runs)), key=lambda i: runs[i]["first"]["p95"])[len(runs) // 2]
+    students = len(outs[0]["students"])
     return dict(
-        students=len(out["students"]),
+        students=students,
         minutes=minutes,
         seed=seed,
-        errors=len(out["errors"]),
-        **{name: out[name] for name in _RECORDED},
+        **{**runs[median], "errors": sum(r["errors"] for r in runs)},
+        median_run=median,
+        runs=runs,
         machine=dict(
             cores=os.cpu_count(),
             memory_gb=psutil.virtual_memory().total / 1e9,
             python=platform.python_version(),
             voila=version("voila"),
             chromium=str(CHROMIUM),
-            load_average_at_end=out["load_average"][0],
+            load_average_at_end=[o["load_average"][0] for o in outs],
         ),
         invalid=invalid,
         command=(
-            f"python -m ueejam bench-classroom --students {len(out['students'])} --minutes {minutes:g} "
-            f"--seed {seed} --invalid {invalid}"
+            f"python -m ueejam bench-classroom --students {students} --minutes {minutes:g} "
+            f"--seed {seed} --invalid {invalid} --repeat {len(runs)}"
         ),
         date=datetime.now(UTC).isoformat(timespec="seconds"),
     )
