@@ -1,7 +1,8 @@
-"""Headless Chromium for the browser tests: launch (Debian's /usr/bin/chromium, never a
-downloaded browser), skip or fail when it is missing, and small helpers for local servers.
+"""Headless Chromium for the browser tests: launch (Debian's /usr/bin/chromium-headless-shell,
+never a downloaded browser), skip or fail when it is missing, and small helpers for local
+servers.
 
-Tests that import this are marked ``@pytest.mark.browser``. Without /usr/bin/chromium they
+Tests that import this are marked ``@pytest.mark.browser``. Without it they
 are skipped, unless ``UEEJAM_REQUIRE_BROWSER=1`` (CI), where they fail with the reason.
 
 The pages are served from loopback only: :func:`chromium_page` aborts every request to
@@ -27,8 +28,8 @@ from pathlib import Path
 
 import pytest
 
-# the browser (Debian's /usr/bin/chromium), its flags and the loopback-only rule, shared with the classroom bench
-from ueejam.classroom_bench import CHROMIUM, CHROMIUM_ARGS
+# the browser (Debian's headless Chromium), its flags and the loopback-only rule, shared with the classroom bench
+from ueejam.classroom_bench import CHROMIUM, CHROMIUM_ARGS, CHROMIUM_MISSING
 from ueejam.classroom_bench import is_local as _is_local
 
 
@@ -36,7 +37,7 @@ def require_chromium() -> Path:
     """The Chromium executable; skips the test if it is missing (fails if UEEJAM_REQUIRE_BROWSER=1)."""
     if CHROMIUM.is_file() and os.access(CHROMIUM, os.X_OK):
         return CHROMIUM
-    reason = f"{CHROMIUM} is missing (install Debian's chromium: apt-get install chromium)"
+    reason = CHROMIUM_MISSING
     if os.environ.get("UEEJAM_REQUIRE_BROWSER") == "1":
         pytest.fail(f"UEEJAM_REQUIRE_BROWSER=1 but {reason}", pytrace=False)
     pytest.skip(reason)

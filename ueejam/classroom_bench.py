@@ -6,7 +6,7 @@ loopback port with a fresh shared directory and one pre-started kernel per stude
 :data:`SPARE_KERNELS`, waits until every kernel has run the notebook (the lecturer
 starts the server before the class), then lets N students arrive within the first
 :data:`ARRIVAL_S` seconds, each in a page and a browser context of its own, in headless
-Chromiums of :data:`STUDENTS_PER_BROWSER` students each (Debian's ``/usr/bin/chromium``
+Chromiums of :data:`STUDENTS_PER_BROWSER` students each (Debian's :data:`CHROMIUM`
 driven by Playwright, at niceness :data:`GENERATOR_NICE`; every request to another host
 is refused).
 Each student waits for the first figure, then every 10-30 s (seeded random) sets the
@@ -50,8 +50,17 @@ import psutil
 
 from .classroom import ClassResults, ServerSettings, start_server, stop_server
 
-#: The browser the load test drives (Debian's package; Playwright's own downloads are never used).
-CHROMIUM = Path("/usr/bin/chromium")
+#: Debian's package of the browser the load test and the browser tests drive: Chromium's
+#: headless build (the same Blink and V8 as ``chromium``, without the desktop browser's
+#: layers; the build Playwright itself runs headless). Playwright's downloads are never used.
+#: These browsers share the server's cores (in a class they would be the students' own), and
+#: a cold explorer page costs this build about half the CPU of ``chromium --headless``
+#: (measured one cold page at a time against a warm server: 2.2-2.5 CPU-s against 4.1-4.9).
+CHROMIUM_PACKAGE = "chromium-headless-shell"
+#: Its executable.
+CHROMIUM = Path("/usr/bin") / CHROMIUM_PACKAGE
+#: What to say when it is missing.
+CHROMIUM_MISSING = f"{CHROMIUM} is missing (install Debian's {CHROMIUM_PACKAGE}: apt-get install {CHROMIUM_PACKAGE})"
 #: Chromium flags that keep it from hanging on a closed network or needing a sandbox or GPU.
 CHROMIUM_ARGS = (
     "--headless",
@@ -562,7 +571,7 @@ def bench_classroom(
     if not (0 < interval[0] <= interval[1]):
         raise ValueError(f"interval must be (low, high) with 0 < low <= high, got {interval!r}")
     if not (CHROMIUM.is_file() and os.access(CHROMIUM, os.X_OK)):
-        raise RuntimeError(f"{CHROMIUM} is missing (install Debian's chromium: apt-get install chromium)")
+        raise RuntimeError(CHROMIUM_MISSING)
     say = print if verbose else (lambda *a, **k: None)
     from .solvequeue import default_slots
 

@@ -316,7 +316,7 @@ def shared_legend(fig: Figure, axes, ncol: int = 4, inside: bool = False):
             list(handles.values()), list(handles), loc="upper center", bbox_to_anchor=(0.5, 0.0), ncol=ncol
         )
     legend = fig.legend(list(handles.values()), list(handles), loc="lower center", ncol=ncol)
-    fig.canvas.draw()
+    # the legend's height is measured by the figure's renderer: no draw of the whole figure first
     fig.tight_layout(rect=(0, legend.get_window_extent().height / fig.bbox.height, 1, 1))
     return legend
 
