@@ -36,6 +36,7 @@ import random
 import re
 import socket
 import statistics
+import subprocess
 import tempfile
 import threading
 import time
@@ -735,6 +736,16 @@ def _run_figures(out: dict) -> dict:
     return dict(errors=len(out["errors"]), **{name: out[name] for name in _RECORDED})
 
 
+def browser_version() -> str:
+    """The bench's browser as ``"<package> (<its --version>)"``, e.g. for a record's machine."""
+    try:
+        out = subprocess.run([str(CHROMIUM), "--version"], capture_output=True, text=True, timeout=60)
+        version = out.stdout.strip() or f"--version exited {out.returncode}"
+    except (OSError, subprocess.SubprocessError) as exc:
+        version = f"no version: {exc}"
+    return f"{CHROMIUM_PACKAGE} ({version})"
+
+
 def record_of(outs: dict | Sequence[dict], minutes: float, seed: int, invalid: int = 0) -> dict:
     """A JSON-able record of repeated :func:`bench_classroom` runs of one class: figures, runs and machine.
 
@@ -764,7 +775,7 @@ def record_of(outs: dict | Sequence[dict], minutes: float, seed: int, invalid: i
             memory_gb=psutil.virtual_memory().total / 1e9,
             python=platform.python_version(),
             voila=version("voila"),
-            chromium=str(CHROMIUM),
+            chromium=browser_version(),
             load_average_at_end=[o["load_average"][0] for o in outs],
         ),
         invalid=invalid,
