@@ -445,10 +445,32 @@ def test_a_record_keeps_every_run_and_the_figures_of_its_median_run():
     two = record_of([_run(10, 2.0), _run(10, 3.0)], 3.0, 0)
     assert two["first"]["p95"] == 3.0  # of two, the slower
     assert record_of(_run(10, 2.0), 3.0, 0)["runs"][0]["first"]["p95"] == 2.0
-    with pytest.raises(ValueError, match="one or more runs of one class size"):
+    with pytest.raises(ValueError, match=r"one class size, got runs of \[10, 20\] students"):
         record_of([_run(10, 2.0), _run(20, 2.0)], 3.0, 0)
-    with pytest.raises(ValueError, match="one or more runs of one class size"):
+    with pytest.raises(ValueError, match="one or more runs of one class size, got no run"):
         record_of([], 3.0, 0)
+
+
+def test_bench_classroom_repeat_shows_the_runs_before_a_failed_one_and_records_nothing(monkeypatch, tmp_path, capsys):
+    import ueejam.classroom_bench as cb
+    from ueejam.cli import main
+
+    done = []
+
+    def bench(**kwargs):
+        if done:
+            raise RuntimeError("the server never warmed")
+        done.append(kwargs)
+        return {**_run(3, 2.5), "update": dict(n=3, median=1.0, p95=1.5, worst=2.0)}
+
+    monkeypatch.setattr(cb, "bench_classroom", bench)
+    path = tmp_path / "record.json"
+    assert main(["bench-classroom", "--students", "3", "--repeat", "3", "--record", str(path)]) == 2
+    out, err = capsys.readouterr()
+    assert err.strip() == "error: the server never warmed"
+    assert "run 2 of 3 failed; nothing recorded" in out
+    assert "time to first figure       2.50" in out and "change to updated figure   1.50" in out
+    assert not path.exists()
 
 
 def test_a_class_of_200_is_scaled_per_student_from_a_run():

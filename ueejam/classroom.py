@@ -456,19 +456,31 @@ def _cmd_bench_classroom(args) -> int:
     for run in range(args.repeat):
         if args.repeat > 1:
             print(f"\nrun {run + 1} of {args.repeat}")
-        outs.append(
-            bench_classroom(
-                students=args.students, minutes=args.minutes, seed=args.seed, invalid=args.invalid, slots=args.slots
+        try:
+            outs.append(
+                bench_classroom(
+                    students=args.students, minutes=args.minutes, seed=args.seed, invalid=args.invalid, slots=args.slots
+                )
             )
-        )
+        except BaseException:
+            if outs:  # the runs before it are shown, never recorded: a record holds every run it was asked for
+                kept = "; nothing recorded" if args.record is not None else ""
+                print(f"\nrun {run + 1} of {args.repeat} failed{kept}. The runs before it (p95 of each run, s):")
+                _print_runs(record_of(outs, args.minutes, args.seed, args.invalid))
+            raise
     record = record_of(outs, args.minutes, args.seed, args.invalid)
     if args.repeat > 1:
         print(f"\n{args.repeat} runs of {args.students} students (p95 of each run, s):")
-        for name, label in (("first", "time to first figure"), ("update", "change to updated figure")):
-            print(f"  {label:<26} " + ", ".join(f"{r[name]['p95']:.2f}" for r in record["runs"]))
-        print(f"  errors                     {record['errors']}; the median run is run {record['median_run'] + 1}")
+        _print_runs(record)
     if args.record is not None:
         path = Path(args.record) if args.record else RECORDS
         save_record(record, path)
         print(f"recorded in {path}")
     return 1 if record["errors"] else 0
+
+
+def _print_runs(record: dict) -> None:
+    """Each run's p95s and the errors of a :func:`~ueejam.classroom_bench.record_of` record."""
+    for name, label in (("first", "time to first figure"), ("update", "change to updated figure")):
+        print(f"  {label:<26} " + ", ".join(f"{r[name]['p95']:.2f}" for r in record["runs"]))
+    print(f"  errors                     {record['errors']}; the median run is run {record['median_run'] + 1}")

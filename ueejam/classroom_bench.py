@@ -758,8 +758,11 @@ def record_of(outs: dict | Sequence[dict], minutes: float, seed: int, invalid: i
     from importlib.metadata import version
 
     outs = [outs] if isinstance(outs, dict) else list(outs)
-    if not outs or len({len(o["students"]) for o in outs}) != 1:
-        raise ValueError(f"record_of needs one or more runs of one class size, got {len(outs)} run(s)")
+    if not outs:
+        raise ValueError("record_of needs one or more runs of one class size, got no run")
+    sizes = [len(o["students"]) for o in outs]
+    if len(set(sizes)) != 1:
+        raise ValueError(f"record_of needs one or more runs of one class size, got runs of {sizes} students")
     runs = [_run_figures(o) for o in outs]
     median = sorted(range(len(runs)), key=lambda i: runs[i]["first"]["p95"])[len(runs) // 2]
     students = len(outs[0]["students"])
