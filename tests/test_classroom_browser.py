@@ -27,6 +27,7 @@ def test_a_short_class_in_chromium():
     assert out["errors"] == []
     students = out["students"]
     assert all(s.first_s is not None for s in students)
+    assert all(0 < s.first_page_s <= s.first_s + 0.05 for s in students)  # the page's clock: within the bench's
     assert all(len(s.updates_s) >= 1 for s in students)
     for s in students:  # the kernel's part is within the page's time, which is within the bench's (from Enter)
         assert len(s.updates_page_s) == len(s.updates_kernel_s) == len(s.updates_s)
@@ -42,3 +43,4 @@ def test_a_short_class_in_chromium():
     record = json.loads(json.dumps(record_of(out, 0.5, 0, invalid=1)))  # what --record keeps, as it keeps it
     assert record["students"] == 3 and record["errors"] == 0
     assert record["runs"][0]["first"] == record["first"] == pytest.approx(out["first"], rel=1e-12)
+    assert record["first_page"]["n"] == 3

@@ -16,7 +16,10 @@ student who has made no change when the time is up makes one then. A change is t
 into the slider's readout and made with Enter (as a dragged slider makes it when
 released): the update is timed from that Enter to the new figure and its status line,
 as Playwright sees them and by the page's own clock, and the kernel's part of it (the
-class's queue, the solve and the figure) is read off the status line.
+class's queue, the solve and the figure) is read off the status line. The first figure is
+timed from the start of the page's navigation, as Playwright sees it and by the page's clock
+too (whose origin is that start): the bench's own view adds the time it takes, through
+Playwright on the same loaded cores, to start the page and to see the figure.
 
 Printed and returned: time to first figure and time from a change to the updated figure
 (median, 95th percentile, worst), the class's cache hit rate over the run, errors (an
@@ -138,6 +141,13 @@ _CLOCK_READ_JS = """([gen, src]) => {
     const el = document.querySelector('.ueejam-status .ueejam-state');
     return [(Math.max(t.status[gen + ':ready'], t.img[src]) - t.enter) / 1000, Number(el.dataset.seconds)];
 }"""
+#: The first figure by the page's clock (s, from the start of the page's navigation, the clock's
+#: origin, to its figure and status line both shown): what the student waits, without the time
+#: the bench (through Playwright, on the same loaded cores) takes to start the page and to see it.
+_FIRST_READ_JS = """([gen, src]) => {
+    const t = window.__ueejamClock;
+    return Math.max(t.status[gen + ':ready'], t.img[src]) / 1000;
+}"""
 
 
 def is_local(url: str) -> bool:
@@ -153,6 +163,7 @@ class Student:
     index: int
     first_s: float | None = None
     first_at: float | None = None  # monotonic time of the first figure
+    first_page_s: float | None = None  # the same by the page's own clock (None: not timed on the page)
     updates_s: list[float] = field(default_factory=list)  # from the Enter that commits a change to its figure
     updates_page_s: list[float] = field(default_factory=list)  # the same by the page's own clock
     updates_kernel_s: list[float] = field(default_factory=list)  # the kernel's part: queue, solve and figure
@@ -358,6 +369,9 @@ async def _student(
             return
         st.first_at = time.monotonic()
         st.first_s = st.first_at - t0
+        first_page = await page.evaluate(_FIRST_READ_JS, [gen, src])
+        if isinstance(first_page, int | float) and math.isfinite(first_page):
+            st.first_page_s = float(first_page)
         if invalid:
             css, value, message = INVALID
             await _set_slider(page, css, value)
@@ -555,7 +569,8 @@ def bench_classroom(
     Returns
     -------
     dict
-        ``first`` and ``update`` (dicts with n, median, p95, worst, in s), ``update_settled``
+        ``first`` and ``update`` (dicts with n, median, p95, worst, in s), ``first_page`` (the
+        first figures by the page's clock), ``update_settled``
         (the changes made once every student had their first figure), ``update_page`` (the
         updates by the page's clock), ``update_kernel`` (their kernel's part), ``hit_rate``,
         ``hits``, ``misses``, ``errors`` (list of str), ``memory_gb`` (RSS sum at the end),
@@ -638,6 +653,7 @@ def bench_classroom(
         server_errors = server_log_errors(log_file.read_text())
     hits, misses = lookups1["hits"] - lookups0["hits"], lookups1["misses"] - lookups0["misses"]
     first = _stats([s.first_s for s in roster if s.first_s is not None])
+    first_page = _stats([s.first_page_s for s in roster if s.first_page_s is not None])
     update = _stats([u for s in roster for u in s.updates_s])
     update_page = _stats([u for s in roster for u in s.updates_page_s])
     update_kernel = _stats([u for s in roster for u in s.updates_kernel_s])
@@ -651,6 +667,7 @@ def bench_classroom(
     cpu = (sampler.server_cpu_s - sampler._server0) / students / (wall / 60)
     out = dict(
         first=first,
+        first_page=first_page,
         update=update,
         update_settled=update_settled,
         update_page=update_page,
@@ -674,6 +691,7 @@ def bench_classroom(
     say(f"\n{students} students, {wall:.0f} s:")
     for name, st in (
         ("time to first figure", first),
+        ("  by the page's clock", first_page),
         ("change to updated figure", update),
         ("  once every page had loaded", update_settled),
         ("  by the page's clock", update_page),
@@ -712,6 +730,7 @@ RECORDS = Path(__file__).parent / "data" / "classroom-bench.json"
 #: The figures of a run kept in a record (the rest of :func:`bench_classroom`'s result is per student).
 _RECORDED = (
     "first",
+    "first_page",
     "update",
     "update_settled",
     "update_page",
