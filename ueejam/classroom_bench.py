@@ -133,21 +133,20 @@ _CLOCK_JS = """(() => {
         const key = el && el.dataset.generation + ':' + el.dataset.state;
         if (key && !(key in t.status)) t.status[key] = performance.now();
     }).observe(document, {childList: true, subtree: true});
+    // when generation gen's figure (src) and its "ready" status line were both shown
+    t.shown = (gen, src) => Math.max(t.status[gen + ':ready'], t.img[src]);
 })()"""
 #: An update by the page's clock (s, from the last Enter to its figure and status line both shown),
 #: and the kernel's part of it (the status line's ``data-seconds``).
 _CLOCK_READ_JS = """([gen, src]) => {
     const t = window.__ueejamClock;
     const el = document.querySelector('.ueejam-status .ueejam-state');
-    return [(Math.max(t.status[gen + ':ready'], t.img[src]) - t.enter) / 1000, Number(el.dataset.seconds)];
+    return [(t.shown(gen, src) - t.enter) / 1000, Number(el.dataset.seconds)];
 }"""
 #: The first figure by the page's clock (s, from the start of the page's navigation, the clock's
 #: origin, to its figure and status line both shown): what the student waits, without the time
 #: the bench (through Playwright, on the same loaded cores) takes to start the page and to see it.
-_FIRST_READ_JS = """([gen, src]) => {
-    const t = window.__ueejamClock;
-    return Math.max(t.status[gen + ':ready'], t.img[src]) / 1000;
-}"""
+_FIRST_READ_JS = """([gen, src]) => window.__ueejamClock.shown(gen, src) / 1000"""
 
 
 def is_local(url: str) -> bool:
@@ -784,7 +783,7 @@ def record_of(outs: dict | Sequence[dict], minutes: float, seed: int, invalid: i
         raise ValueError(f"record_of needs one or more runs of one class size, got runs of {sizes} students")
     runs = [_run_figures(o) for o in outs]
     median = sorted(range(len(runs)), key=lambda i: runs[i]["first"]["p95"])[len(runs) // 2]
-    students = len(outs[0]["students"])
+    students = sizes[0]
     return dict(
         students=students,
         minutes=minutes,
