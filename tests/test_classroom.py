@@ -249,7 +249,7 @@ def test_the_second_student_gets_the_first_ones_result_from_the_cache(classroom)
         assert b.results[alg].metrics.ee_kbit_per_j == a.results[alg].metrics.ee_kbit_per_j
         assert a.records[alg].how == b.records[alg].how == "cold"
         assert b.records[alg].shared and not a.records[alg].shared
-    assert classroom.results.lookups() == dict(hits=1, misses=1)
+    assert classroom.results.lookups() == dict(hits=1, misses=1, figures_reused=0, figures_drawn=0)
     # a warm request for a setting someone solved from scratch uses that entry too
     a.set(T=T + 10)
     assert a.update() and a.shared.last == "solved" and a.records["max-ee"].how == "warm (resampled)"
@@ -259,6 +259,27 @@ def test_the_second_student_gets_the_first_ones_result_from_the_cache(classroom)
     assert b.results["max-ee"].metrics.ee_kbit_per_j == a.results["max-ee"].metrics.ee_kbit_per_j
     names = {p.name for p in classroom.results.directory.iterdir()}
     assert all(n == "lookups.log" or (n.endswith(".pkl") and len(n) == 68) for n in names)
+
+
+def test_a_figure_is_drawn_once_for_the_class_and_sent_as_the_same_bytes(classroom):
+    a = Explorer(T=T, dt=DT, shared=classroom.student())
+    b = Explorer(T=T, dt=DT, shared=classroom.student())
+    assert a.update() and b.update() and b.shared.last == "cache"
+    png = a.figure_png()
+    assert png.startswith(b"\x89PNG")
+    assert b.figure_png() == png  # b's records came from the class (shared=True): the figure shows the same
+    alone = Explorer(T=T, dt=DT)
+    alone._records, alone._shown, alone._scenario = b._records, b._shown, b._scenario
+    assert alone.figure_png() == png  # the class's copy is what b would have drawn itself
+    figures = {k: v for k, v in classroom.results.lookups().items() if k.startswith("figures")}
+    assert figures == dict(figures_reused=1, figures_drawn=1)
+    assert a.figure_png(dpi=50) != png  # another resolution is another figure
+    a.set(T=T + 10)
+    assert a.update() and a.figure_png() != png  # and so is another result
+    lookups = classroom.results.lookups()
+    assert (lookups["figures_reused"], lookups["figures_drawn"]) == (1, 3)
+    pngs = sorted(p.name for p in classroom.results.directory.glob("*.png"))
+    assert len(pngs) == 3 and all(len(n) == 36 and set(n[:32]) <= set("0123456789abcdef") for n in pngs)
 
 
 def test_a_refused_setting_or_a_failed_solve_stays_with_its_student(classroom, monkeypatch):
@@ -297,6 +318,7 @@ def test_the_widget_says_queued_while_the_class_solver_is_busy(classroom):
     assert app.wait(TIMEOUT) and app.state == "ready", app.message
     second = ExplorerApp(Explorer(T=T, dt=DT, shared=classroom.student()))
     assert second.wait(TIMEOUT) and second.state == "ready" and "(class cache)" in second.message, second.message
+    assert second.figure.value == app.figure.value and classroom.results.lookups()["figures_reused"] >= 1
     second.close()
     app.close()
     assert not classroom.queue.tickets()
@@ -425,26 +447,30 @@ def test_recorded_runs_replace_the_run_of_the_same_class_size(tmp_path):
     assert runs[1]["errors"] == 0
 
 
-def _run(students: int, first_p95: float, errors: int = 0) -> dict:
-    """One bench run's result as :func:`bench_classroom` returns it, with made-up figures."""
+def _run(students: int, first_p95: float, errors: int = 0, seen: float = 0.0) -> dict:
+    """One bench run's result as :func:`bench_classroom` returns it, with made-up figures: the first
+    figure's p95 by the page's clock, and by the bench's, ``seen`` s later."""
     from ueejam.classroom_bench import _RECORDED
 
-    out = {name: float(i) for i, name in enumerate(_RECORDED)}
-    out["first"] = dict(n=students, median=first_p95 / 2, p95=first_p95, worst=first_p95 + 1)
+    out = {name: dict(n=students, median=i, p95=i, worst=i) for i, name in enumerate(_RECORDED)}
+    out["first_page"] = dict(n=students, median=first_p95 / 2, p95=first_p95, worst=first_p95 + 1)
+    out["first"] = {k: v + seen for k, v in out["first_page"].items() if k != "n"} | {"n": students}
     return {**out, "students": [None] * students, "errors": ["e"] * errors, "load_average": (1.0, 1.0, 1.0)}
 
 
 def test_a_record_keeps_every_run_and_the_figures_of_its_median_run():
     from ueejam.classroom_bench import record_of
 
-    record = record_of([_run(30, 23.3), _run(30, 14.8, errors=1), _run(30, 16.3)], 3.0, 0)
-    assert record["median_run"] == 2 and record["first"]["p95"] == 16.3
-    assert [r["first"]["p95"] for r in record["runs"]] == [23.3, 14.8, 16.3]
+    # the median run by what the students waited (the page's clock), not by the bench's view
+    record = record_of([_run(30, 23.3), _run(30, 14.8, errors=1, seen=20.0), _run(30, 16.3)], 3.0, 0)
+    assert record["median_run"] == 2 and record["first_page"]["p95"] == 16.3 and record["first"]["p95"] == 16.3
+    assert [r["first_page"]["p95"] for r in record["runs"]] == [23.3, 14.8, 16.3]
+    assert [r["first"]["p95"] for r in record["runs"]] == [23.3, 34.8, 16.3]
     assert record["errors"] == 1  # of all runs, not only the median one
     assert record["command"].endswith("--repeat 3")
     two = record_of([_run(10, 2.0), _run(10, 3.0)], 3.0, 0)
-    assert two["first"]["p95"] == 3.0  # of two, the slower
-    assert record_of(_run(10, 2.0), 3.0, 0)["runs"][0]["first"]["p95"] == 2.0
+    assert two["first_page"]["p95"] == 3.0  # of two, the slower
+    assert record_of(_run(10, 2.0), 3.0, 0)["runs"][0]["first_page"]["p95"] == 2.0
     with pytest.raises(ValueError, match=r"one class size, got runs of \[10, 20\] students"):
         record_of([_run(10, 2.0), _run(20, 2.0)], 3.0, 0)
     with pytest.raises(ValueError, match="one or more runs of one class size, got no run"):
@@ -461,7 +487,11 @@ def test_bench_classroom_repeat_shows_the_runs_before_a_failed_one_and_records_n
         if done:
             raise RuntimeError("the server never warmed")
         done.append(kwargs)
-        return {**_run(3, 2.5), "update": dict(n=3, median=1.0, p95=1.5, worst=2.0)}
+        return {
+            **_run(3, 2.5, seen=1.0),
+            "update": dict(n=3, median=1.0, p95=1.5, worst=2.0),
+            "update_page": dict(n=3, median=0.5, p95=1.25, worst=1.5),
+        }
 
     monkeypatch.setattr(cb, "bench_classroom", bench)
     path = tmp_path / "record.json"
@@ -469,7 +499,14 @@ def test_bench_classroom_repeat_shows_the_runs_before_a_failed_one_and_records_n
     out, err = capsys.readouterr()
     assert err.strip() == "error: the server never warmed"
     assert "run 2 of 3 failed; nothing recorded" in out
-    assert "time to first figure       2.50" in out and "change to updated figure   1.50" in out
+    lines = out.splitlines()
+    at = lines.index("  time to first figure       3.50")  # the bench's view, then the page's clock
+    assert lines[at : at + 4] == [
+        "  time to first figure       3.50",
+        "    by the page's clock      2.50",
+        "  change to updated figure   1.50",
+        "    by the page's clock      1.25",
+    ]
     assert not path.exists()
 
 

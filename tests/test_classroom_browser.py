@@ -28,6 +28,11 @@ def test_a_short_class_in_chromium():
     students = out["students"]
     assert all(s.first_s is not None for s in students)
     assert all(0 < s.first_page_s <= s.first_s + 0.05 for s in students)  # the page's clock: within the bench's
+    for s in students:  # on the page's way: its HTML, then its kernel's websocket, then the figure
+        assert 0 < s.html_page_s < s.connected_page_s < s.first_page_s
+        # the page's clock placed on the bench's: its navigation starts after the bench's goto, and it
+        # shows the figure before the bench sees it (Unix time on both sides, within a few ms)
+        assert s.start_lag_s > -0.05 and s.seen_lag_s > -0.05
     assert all(len(s.updates_s) >= 1 for s in students)
     for s in students:  # the kernel's part is within the page's time, which is within the bench's (from Enter)
         assert len(s.updates_page_s) == len(s.updates_kernel_s) == len(s.updates_s)
@@ -43,4 +48,5 @@ def test_a_short_class_in_chromium():
     record = json.loads(json.dumps(record_of(out, 0.5, 0, invalid=1)))  # what --record keeps, as it keeps it
     assert record["students"] == 3 and record["errors"] == 0
     assert record["runs"][0]["first"] == record["first"] == pytest.approx(out["first"], rel=1e-12)
-    assert record["first_page"]["n"] == 3
+    assert record["first_page"]["n"] == record["connected_page"]["n"] == record["seen_lag"]["n"] == 3
+    assert record["figures_drawn"] + record["figures_reused"] >= out["hits"] + out["misses"]

@@ -29,6 +29,7 @@ import signal
 import subprocess
 import sys
 from collections.abc import Callable, Sequence
+from importlib import metadata
 from pathlib import Path
 from typing import Any
 
@@ -71,6 +72,14 @@ def _explorer_version() -> str:
     return hashlib.sha256((Path(__file__).parent / "explorer.py").read_bytes()).hexdigest()[:16]
 
 
+def _drawing_version() -> str:
+    """A hash of what draws the explorer's figure: its source, the plotting module's, and matplotlib's version."""
+    h = hashlib.sha256(f"matplotlib=={metadata.version('matplotlib')}".encode())
+    for name in ("explorer.py", "plotting.py"):
+        h.update((Path(__file__).parent / name).read_bytes())
+    return h.hexdigest()[:16]
+
+
 class ClassResults:
     """The class's explorer results, one file per setting, shared by every kernel.
 
@@ -80,6 +89,11 @@ class ClassResults:
     value is the explorer's records (one per algorithm shown), written once, atomically.
     Each request appends "hit" or "miss" to ``lookups.log`` (the class's hit rate; a
     request found after waiting for a slot is a hit, a superseded one is not counted).
+
+    Beside them, the figures (PNG bytes, read as bytes, never unpickled): a figure is keyed
+    by what it shows (the scenario and the solutions, hashed), its resolution and the code
+    that draws it, so the first kernel to show a result draws it and every later one sends
+    the same bytes (``figure-reused`` or ``figure-drawn`` in ``lookups.log``).
 
     A "cold" entry is the library's solve from scratch, the same for everyone. A "warm"
     entry is whatever the first student to reach the setting solved, warm-started from
@@ -122,19 +136,50 @@ class ClassResults:
         joblib.dump(value, tmp)
         os.replace(tmp, self.directory / f"{key}.pkl")
 
+    @staticmethod
+    def figure_key(shown: object, dpi: float | None) -> str:
+        """The file name of the figure of ``shown`` (what it draws: scenario and solutions) at ``dpi``."""
+        return joblib.hash((shown, dpi, _drawing_version()))
+
+    def get_figure(self, key: str) -> bytes | None:
+        """The PNG under ``key``, or None."""
+        path = self.directory / f"{key}.png"
+        try:
+            return path.read_bytes() or None
+        except FileNotFoundError:
+            return None
+
+    def put_figure(self, key: str, png: bytes) -> None:
+        """Keep the PNG under ``key`` (atomically)."""
+        tmp = self.directory / f".{key}.{os.getpid()}.png.tmp"
+        tmp.write_bytes(png)
+        os.replace(tmp, self.directory / f"{key}.png")
+
     def count(self, hit: bool) -> None:
         """Log one lookup of a student's request: a hit or a miss."""
+        self._log("hit" if hit else "miss")
+
+    def count_figure(self, reused: bool) -> None:
+        """Log one figure shown: reused from the class, or drawn."""
+        self._log("figure-reused" if reused else "figure-drawn")
+
+    def _log(self, word: str) -> None:
         fd = os.open(self.directory / "lookups.log", os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o600)
         try:
-            os.write(fd, b"hit\n" if hit else b"miss\n")  # one short O_APPEND write: lines never interleave
+            os.write(fd, f"{word}\n".encode())  # one short O_APPEND write: lines never interleave
         finally:
             os.close(fd)
 
     def lookups(self) -> dict[str, int]:
-        """Hits and misses of every kernel so far (from ``lookups.log``)."""
+        """Hits and misses of every kernel so far, and the figures reused and drawn (from ``lookups.log``)."""
         path = self.directory / "lookups.log"
         lines = path.read_text().split() if path.is_file() else []
-        return dict(hits=lines.count("hit"), misses=lines.count("miss"))
+        return dict(
+            hits=lines.count("hit"),
+            misses=lines.count("miss"),
+            figures_reused=lines.count("figure-reused"),
+            figures_drawn=lines.count("figure-drawn"),
+        )
 
 
 class Classroom:
@@ -231,6 +276,17 @@ class SharedSolves:
         results.put(keys[0], records)
         self.last = "solved"
         return records
+
+    def figure(self, shown: object, dpi: float | None, draw: Callable[[], bytes]) -> bytes:
+        """The PNG of ``shown`` (what the figure draws) at ``dpi``: the class's, else ``draw()``, kept for the class."""
+        results = self.classroom.results
+        key = results.figure_key(shown, dpi)
+        png = results.get_figure(key)
+        results.count_figure(reused=png is not None)
+        if png is None:
+            png = draw()
+            results.put_figure(key, png)
+        return png
 
     def _lookup(self, keys: list[str]) -> dict[str, Any] | None:
         for key in keys:
@@ -481,6 +537,11 @@ def _cmd_bench_classroom(args) -> int:
 
 def _print_runs(record: dict) -> None:
     """Each run's p95s and the errors of a :func:`~ueejam.classroom_bench.record_of` record."""
-    for name, label in (("first", "time to first figure"), ("update", "change to updated figure")):
+    for name, label in (
+        ("first", "time to first figure"),
+        ("first_page", "  by the page's clock"),
+        ("update", "change to updated figure"),
+        ("update_page", "  by the page's clock"),
+    ):
         print(f"  {label:<26} " + ", ".join(f"{r[name]['p95']:.2f}" for r in record["runs"]))
     print(f"  errors                     {record['errors']}; the median run is run {record['median_run'] + 1}")

@@ -122,7 +122,15 @@ _STATE_JS = """([gen, notSrc]) => {
 #: each Enter (a slider's typed value is committed), each figure loaded (by ``src``) and each status
 #: line shown (by generation and state).
 _CLOCK_JS = """(() => {
-    const t = window.__ueejamClock = {enter: null, img: {}, status: {}};
+    const t = window.__ueejamClock = {enter: null, img: {}, status: {}, connected: null};
+    const WS = window.WebSocket;  // the kernel's websocket: when it opened (the app's scripts had run)
+    window.WebSocket = class extends WS {
+        constructor(...args) {
+            super(...args);
+            if (String(args[0]).includes('/channels'))
+                this.addEventListener('open', () => { if (t.connected === null) t.connected = performance.now(); });
+        }
+    };
     document.addEventListener('keydown', e => { if (e.key === 'Enter') t.enter = performance.now(); }, true);
     document.addEventListener('load', e => {
         const el = e.target;
@@ -145,8 +153,14 @@ _CLOCK_READ_JS = """([gen, src]) => {
 }"""
 #: The first figure by the page's clock (s, from the start of the page's navigation, the clock's
 #: origin, to its figure and status line both shown): what the student waits, without the time
-#: the bench (through Playwright, on the same loaded cores) takes to start the page and to see it.
-_FIRST_READ_JS = """([gen, src]) => window.__ueejamClock.shown(gen, src) / 1000"""
+#: the bench (through Playwright, on the same loaded cores) takes to start the page and to see it;
+#: on the way, when the page's HTML had arrived and when its websocket to the kernel opened; and the
+#: clock's origin as Unix time, which places the page's clock on the bench's.
+_FIRST_READ_JS = """([gen, src]) => {
+    const t = window.__ueejamClock, nav = performance.getEntriesByType('navigation')[0];
+    return [t.shown(gen, src), nav ? nav.responseEnd : NaN, t.connected === null ? NaN : t.connected,
+            performance.timeOrigin].map(x => x / 1000);
+}"""
 
 
 def is_local(url: str) -> bool:
@@ -163,6 +177,10 @@ class Student:
     first_s: float | None = None
     first_at: float | None = None  # monotonic time of the first figure
     first_page_s: float | None = None  # the same by the page's own clock (None: not timed on the page)
+    html_page_s: float | None = None  # by the page's clock: its HTML arrived (the server's first answer)
+    connected_page_s: float | None = None  # by the page's clock: its websocket to the kernel opened
+    start_lag_s: float | None = None  # from the bench's goto to the page's navigation starting
+    seen_lag_s: float | None = None  # from the page showing its first figure to the bench seeing it
     updates_s: list[float] = field(default_factory=list)  # from the Enter that commits a change to its figure
     updates_page_s: list[float] = field(default_factory=list)  # the same by the page's own clock
     updates_kernel_s: list[float] = field(default_factory=list)  # the kernel's part: queue, solve and figure
@@ -360,17 +378,21 @@ async def _student(
     page.on("requestfinished", lambda r: pending.pop(r, None))
     page.on("requestfailed", lambda r: pending.pop(r, None))
     try:
-        t0 = time.monotonic()
+        t0, t0_unix = time.monotonic(), time.time()
         await page.goto(url, timeout=FIRST_TIMEOUT_S * 1000)
         state, gen, src = await _wait_state(page, 0, None, FIRST_TIMEOUT_S)
         if state != "ready":
             st.errors.append(f"first figure: {await page.inner_text(_STATE)}")
             return
-        st.first_at = time.monotonic()
+        st.first_at, seen_unix = time.monotonic(), time.time()
         st.first_s = st.first_at - t0
-        first_page = await page.evaluate(_FIRST_READ_JS, [gen, src])
-        if isinstance(first_page, int | float) and math.isfinite(first_page):
-            st.first_page_s = float(first_page)
+        shown, html, connected, origin = (
+            float(x) if isinstance(x, int | float) and math.isfinite(x) else None
+            for x in await page.evaluate(_FIRST_READ_JS, [gen, src])
+        )
+        st.first_page_s, st.html_page_s, st.connected_page_s = shown, html, connected
+        if shown is not None and origin is not None:
+            st.start_lag_s, st.seen_lag_s = origin - t0_unix, seen_unix - (origin + shown)
         if invalid:
             css, value, message = INVALID
             await _set_slider(page, css, value)
@@ -569,10 +591,14 @@ def bench_classroom(
     -------
     dict
         ``first`` and ``update`` (dicts with n, median, p95, worst, in s), ``first_page`` (the
-        first figures by the page's clock), ``update_settled``
+        first figures by the page's clock), ``html_page`` and ``connected_page`` (by the page's
+        clock, when its HTML had arrived and when its websocket to the kernel opened), ``start_lag`` and
+        ``seen_lag`` (the bench's part of ``first``: from its goto to the page's navigation starting,
+        and from the figure shown to the bench seeing it), ``update_settled``
         (the changes made once every student had their first figure), ``update_page`` (the
         updates by the page's clock), ``update_kernel`` (their kernel's part), ``hit_rate``,
-        ``hits``, ``misses``, ``errors`` (list of str), ``memory_gb`` (RSS sum at the end),
+        ``hits``, ``misses``, ``figures_reused`` and ``figures_drawn`` (the figures sent, as
+        the class had drawn them or drawn), ``errors`` (list of str), ``memory_gb`` (RSS sum at the end),
         ``peak_memory_gb``, ``pss_gb``, ``kernel_rss_mb`` (median), ``cpu_per_student``
         (server CPU seconds per student per minute), ``warmup_s`` and ``students``
         (the :class:`Student` records).
@@ -650,9 +676,15 @@ def bench_classroom(
                 stop_server(proc)
         lookups1 = results.lookups()
         server_errors = server_log_errors(log_file.read_text())
-    hits, misses = lookups1["hits"] - lookups0["hits"], lookups1["misses"] - lookups0["misses"]
+    hits, misses, figures_reused, figures_drawn = (
+        lookups1[k] - lookups0[k] for k in ("hits", "misses", "figures_reused", "figures_drawn")
+    )
     first = _stats([s.first_s for s in roster if s.first_s is not None])
     first_page = _stats([s.first_page_s for s in roster if s.first_page_s is not None])
+    html_page = _stats([s.html_page_s for s in roster if s.html_page_s is not None])
+    connected_page = _stats([s.connected_page_s for s in roster if s.connected_page_s is not None])
+    start_lag = _stats([s.start_lag_s for s in roster if s.start_lag_s is not None])
+    seen_lag = _stats([s.seen_lag_s for s in roster if s.seen_lag_s is not None])
     update = _stats([u for s in roster for u in s.updates_s])
     update_page = _stats([u for s in roster for u in s.updates_page_s])
     update_kernel = _stats([u for s in roster for u in s.updates_kernel_s])
@@ -667,6 +699,10 @@ def bench_classroom(
     out = dict(
         first=first,
         first_page=first_page,
+        html_page=html_page,
+        connected_page=connected_page,
+        start_lag=start_lag,
+        seen_lag=seen_lag,
         update=update,
         update_settled=update_settled,
         update_page=update_page,
@@ -674,6 +710,8 @@ def bench_classroom(
         hits=hits,
         misses=misses,
         hit_rate=hits / (hits + misses) if hits + misses else float("nan"),
+        figures_reused=figures_reused,
+        figures_drawn=figures_drawn,
         errors=errors,
         memory_gb=sampler.peak / 1e9,
         pss_gb=sampler.peak_pss / 1e9,
@@ -691,6 +729,10 @@ def bench_classroom(
     for name, st in (
         ("time to first figure", first),
         ("  by the page's clock", first_page),
+        ("    its HTML had arrived", html_page),
+        ("    its kernel connected", connected_page),
+        ("  the bench: to start it", start_lag),
+        ("    to see its figure", seen_lag),
         ("change to updated figure", update),
         ("  once every page had loaded", update_settled),
         ("  by the page's clock", update_page),
@@ -701,6 +743,7 @@ def bench_classroom(
             f"({st['n']} measured)"
         )
     say(f"  cache hit rate             {out['hit_rate']:.0%} ({hits} hits, {misses} solves)")
+    say(f"  figures                    {figures_drawn} drawn, {figures_reused} sent as the class had drawn them")
     say(f"  errors                     {len(errors)}" + "".join(f"\n    {e}" for e in errors[:20]))
     for failed in [st for st in roster if st.errors][:3]:  # what the first failing pages logged
         say(f"  student {failed.index}'s page logged:" + "".join(f"\n    {line}" for line in failed.console[-8:]))
@@ -730,6 +773,10 @@ RECORDS = Path(__file__).parent / "data" / "classroom-bench.json"
 _RECORDED = (
     "first",
     "first_page",
+    "html_page",
+    "connected_page",
+    "start_lag",
+    "seen_lag",
     "update",
     "update_settled",
     "update_page",
@@ -737,6 +784,8 @@ _RECORDED = (
     "hit_rate",
     "hits",
     "misses",
+    "figures_reused",
+    "figures_drawn",
     "memory_gb",
     "pss_gb",
     "kernel_rss_mb",
@@ -767,9 +816,9 @@ def browser_version() -> str:
 def record_of(outs: dict | Sequence[dict], minutes: float, seed: int, invalid: int = 0) -> dict:
     """A JSON-able record of repeated :func:`bench_classroom` runs of one class: figures, runs and machine.
 
-    The record's figures are those of its median run by time to first figure (p95; of an
-    even number of runs, the slower of the middle two), ``runs`` has every run's figures,
-    and ``errors`` counts the errors of all runs.
+    The record's figures are those of its median run by time to first figure on the page's
+    clock, what the students waited (p95; of an even number of runs, the slower of the
+    middle two), ``runs`` has every run's figures, and ``errors`` counts the errors of all runs.
     """
     import platform
     from datetime import UTC, datetime
@@ -782,7 +831,7 @@ def record_of(outs: dict | Sequence[dict], minutes: float, seed: int, invalid: i
     if len(set(sizes)) != 1:
         raise ValueError(f"record_of needs one or more runs of one class size, got runs of {sizes} students")
     runs = [_run_figures(o) for o in outs]
-    median = sorted(range(len(runs)), key=lambda i: runs[i]["first"]["p95"])[len(runs) // 2]
+    median = sorted(range(len(runs)), key=lambda i: runs[i]["first_page"]["p95"])[len(runs) // 2]
     students = sizes[0]
     return dict(
         students=students,

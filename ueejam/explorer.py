@@ -420,6 +420,11 @@ class Explorer:
         """The shown algorithms' solutions from the last good update."""
         return {alg: r.solution for alg, r in self.records.items()}
 
+    def _on_show(self) -> tuple[Scenario | None, dict[str, Solution]]:
+        """The result on show, read at once: its scenario and the shown algorithms' solutions."""
+        with self._lock:
+            return self._scenario, {alg: self._records[alg].solution for alg in self._shown}
+
     @property
     def shown_scenario(self) -> Scenario | None:
         """The scenario of the result on show (None before the first good update)."""
@@ -502,11 +507,12 @@ class Explorer:
         The figure's size and text follow the current matplotlib style (:meth:`figure_png`
         draws in the projector style).
         """
-        fig = fig if fig is not None else Figure()
+        scenario, results = self._on_show()
+        return self._draw(fig if fig is not None else Figure(), scenario, results)
+
+    def _draw(self, fig: Figure, scenario: Scenario | None, results: dict[str, Solution]) -> Figure:
         fig.clear()
         ax_map, ax_speed = fig.subplots(1, 2)
-        results = self.results
-        scenario = self._scenario
         if scenario is None:
             try:
                 scenario = self.scenario()
@@ -542,11 +548,20 @@ class Explorer:
         """:meth:`draw` in the projector style (``plotting.style("projector")``), as PNG bytes; no pyplot.
 
         ``dpi`` defaults to the style's, which shows the figure at its natural size
-        :data:`ueejam.plotting.PROJECTOR_PX` wide.
+        :data:`ueejam.plotting.PROJECTOR_PX` wide. In a class (``shared``), a figure that a
+        kernel has drawn already comes from the class (``SharedSolves.figure``): the same
+        bytes, without drawing them again.
         """
+        scenario, results = self._on_show()
+        if self.shared is None or scenario is None:
+            return self._png(scenario, results, dpi)
+        shown = (scenario.to_dict(), list(results.items()))  # everything the figure draws
+        return self.shared.figure(shown, dpi, lambda: self._png(scenario, results, dpi))
+
+    def _png(self, scenario: Scenario | None, results: dict[str, Solution], dpi: float | None) -> bytes:
         buf = io.BytesIO()
         with style("projector"):
-            self.draw().savefig(buf, format="png", dpi=dpi)
+            self._draw(Figure(), scenario, results).savefig(buf, format="png", dpi=dpi)
         return buf.getvalue()
 
 
