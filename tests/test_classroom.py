@@ -14,6 +14,7 @@ import sys
 import threading
 import time
 from datetime import UTC, datetime, timedelta
+from pathlib import Path
 from types import SimpleNamespace
 
 import pytest
@@ -377,6 +378,20 @@ def test_a_pool_kernel_waits_for_its_notebook_s_output_and_fails_loudly_past_the
     assert "--VoilaExecutor.raise_on_iopub_timeout=True" in argv
     assert IOPUB_TIMEOUT_S > VoilaExecutor.iopub_timeout.default_value  # longer than Voila's own wait
     assert {"iopub_timeout", "raise_on_iopub_timeout"} <= set(VoilaExecutor.class_traits(config=True))
+
+
+def test_the_single_visitor_voila_json_waits_for_the_notebook_s_output_as_the_class_server_does(tmp_path):
+    """``voila notebooks/explorer-app.ipynb`` from the repository reads voila.json: its pre-heated kernel
+    lost the widgets' output after Voila's 4 s wait on a slow host (a page with no figure), as a class's did."""
+    from voila.app import Voila
+
+    from ueejam.classroom import IOPUB_TIMEOUT_S
+
+    app = Voila()
+    app.load_config_file("voila", path=[str(Path(__file__).resolve().parents[1])])
+    assert app.config.VoilaConfiguration.preheat_kernel is True
+    assert app.config.VoilaExecutor.iopub_timeout == IOPUB_TIMEOUT_S
+    assert app.config.VoilaExecutor.raise_on_iopub_timeout is True
 
 
 @pytest.mark.parametrize(
