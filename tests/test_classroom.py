@@ -380,7 +380,7 @@ def test_a_pool_kernel_waits_for_its_notebook_s_output_and_fails_loudly_past_the
     assert {"iopub_timeout", "raise_on_iopub_timeout"} <= set(VoilaExecutor.class_traits(config=True))
 
 
-def test_the_single_visitor_voila_json_waits_for_the_notebook_s_output_as_the_class_server_does(tmp_path):
+def test_the_single_visitor_voila_json_waits_for_the_notebook_s_output_as_the_class_server_does():
     """``voila notebooks/explorer-app.ipynb`` from the repository reads voila.json: its pre-heated kernel
     lost the widgets' output after Voila's 4 s wait on a slow host (a page with no figure), as a class's did."""
     from voila.app import Voila
