@@ -470,6 +470,7 @@ def _run(students: int, first_p95: float, errors: int = 0, seen: float = 0.0) ->
     out = {name: dict(n=students, median=i, p95=i, worst=i) for i, name in enumerate(_RECORDED)}
     out["first_page"] = dict(n=students, median=first_p95 / 2, p95=first_p95, worst=first_p95 + 1)
     out["first"] = {k: v + seen for k, v in out["first_page"].items() if k != "n"} | {"n": students}
+    out["host_loop_s"], out["steal"] = 1.25, 0.02
     return {**out, "students": [None] * students, "errors": ["e"] * errors, "load_average": (1.0, 1.0, 1.0)}
 
 
@@ -516,11 +517,13 @@ def test_bench_classroom_repeat_shows_the_runs_before_a_failed_one_and_records_n
     assert "run 2 of 3 failed; nothing recorded" in out
     lines = out.splitlines()
     at = lines.index("  time to first figure       3.50")  # the bench's view, then the page's clock
-    assert lines[at : at + 4] == [
+    assert lines[at : at + 6] == [
         "  time to first figure       3.50",
         "    by the page's clock      2.50",
         "  change to updated figure   1.50",
         "    by the page's clock      1.25",
+        "  host gauge's loop (s)      1.25",
+        "  steal                      2.0%",
     ]
     assert not path.exists()
 
@@ -548,8 +551,25 @@ def test_the_packaged_runs_are_complete():
         read |= {"cpu_per_student", "machine", "warmup_s", "kernel_rss_mb", "pss_gb", "date", "minutes"}
         read |= {"runs", "median_run"}
         assert read <= set(r)
+        assert all(run["host_loop_s"] > 0 and 0 <= run["steal"] < 1 for run in r["runs"])  # the host's gauge
         assert r["first"]["n"] >= 1 and r["update"]["n"] >= 1
         assert r["runs"][r["median_run"]]["first"] == r["first"]
+
+
+def test_the_host_gauge_times_its_loop_and_steal_is_the_stolen_share_of_all_cpu_time(monkeypatch):
+    from collections import namedtuple
+
+    import ueejam.classroom_bench as cb
+
+    assert cb.host_loop_s(1000) < cb.host_loop_s(1_000_000)  # the loop's time grows with its rounds
+    times = namedtuple("scputimes", "user system idle steal")
+    readings = iter([times(10.0, 5.0, 80.0, 5.0), times(40.0, 10.0, 130.0, 20.0)])
+    monkeypatch.setattr(cb.psutil, "cpu_times", lambda: next(readings))
+    clock = cb.StealClock()
+    assert clock.share() == pytest.approx(15.0 / 100.0, rel=1e-12)  # 15 s of steal in 100 s of CPU time
+    no_steal = namedtuple("scputimes", "user system idle")  # a kernel that reports no steal
+    readings = iter([no_steal(1.0, 1.0, 1.0), no_steal(2.0, 2.0, 2.0)])
+    assert cb.StealClock().share() == 0.0
 
 
 def test_the_bench_counts_the_server_s_errors_not_its_warnings():

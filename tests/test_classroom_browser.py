@@ -50,3 +50,4 @@ def test_a_short_class_in_chromium():
     assert record["runs"][0]["first"] == record["first"] == pytest.approx(out["first"], rel=1e-12)
     assert record["first_page"]["n"] == record["connected_page"]["n"] == record["seen_lag"]["n"] == 3
     assert record["figures_drawn"] + record["figures_reused"] >= out["hits"] + out["misses"]
+    assert record["host_loop_s"] == out["host_loop_s"] > 0 and 0 <= record["steal"] < 1  # the host's gauge

@@ -544,4 +544,6 @@ def _print_runs(record: dict) -> None:
         ("update_page", "  by the page's clock"),
     ):
         print(f"  {label:<26} " + ", ".join(f"{r[name]['p95']:.2f}" for r in record["runs"]))
+    print("  host gauge's loop (s)      " + ", ".join(f"{r['host_loop_s']:.2f}" for r in record["runs"]))
+    print("  steal                      " + ", ".join(f"{r['steal']:.1%}" for r in record["runs"]))
     print(f"  errors                     {record['errors']}; the median run is run {record['median_run'] + 1}")

@@ -26,7 +26,9 @@ Printed and returned: time to first figure and time from a change to the updated
 error state, a timeout, a script error or a traceback on a page, and the lines of the
 server's log in :data:`SERVER_LOG_ERRORS`), the server's memory at the end and at its
 peak (the sum of the resident set sizes of the server and its kernels, and their
-proportional set size, which counts shared pages once), and its CPU time per student.
+proportional set size, which counts shared pages once), and its CPU time per student; and
+how fast the host was: :func:`host_loop_s` timed before the run, and the share of CPU time
+stolen by the hypervisor during it (:class:`StealClock`).
 """
 
 from __future__ import annotations
@@ -272,6 +274,34 @@ class _Sampler(threading.Thread):
     def stop(self) -> None:
         self._halt.set()
         self.join(timeout=30)
+
+
+#: The host's speed gauge: a fixed pure-Python loop (``s += i * i`` this many times), timed
+#: before each run, while the machine is idle. The same shared 2-core machine has taken
+#: 1.0 s and 4.7 s for it on different days; a run's times are read against it.
+GAUGE_LOOP = 10_000_000
+
+
+def host_loop_s(n: int = GAUGE_LOOP) -> float:
+    """Seconds this process takes for ``n`` rounds of a fixed pure-Python loop (the host's speed gauge)."""
+    t0 = time.perf_counter()
+    s = 0
+    for i in range(n):
+        s += i * i
+    return time.perf_counter() - t0
+
+
+class StealClock:
+    """The share of the machine's CPU time that its hypervisor gave to others (steal) since it was made."""
+
+    def __init__(self) -> None:
+        self._t0 = psutil.cpu_times()
+
+    def share(self) -> float:
+        """Steal over all CPU time since this clock was made (0 where the kernel reports none)."""
+        t1 = psutil.cpu_times()
+        total = sum(t1) - sum(self._t0)
+        return (getattr(t1, "steal", 0.0) - getattr(self._t0, "steal", 0.0)) / total if total > 0 else 0.0
 
 
 def _wait_kernels(pid: int, target: int, timeout: float) -> int:
@@ -600,8 +630,10 @@ def bench_classroom(
         ``hits``, ``misses``, ``figures_reused`` and ``figures_drawn`` (the figures sent, as
         the class had drawn them or drawn), ``errors`` (list of str), ``memory_gb`` (RSS sum at the end),
         ``peak_memory_gb``, ``pss_gb``, ``kernel_rss_mb`` (median), ``cpu_per_student``
-        (server CPU seconds per student per minute), ``warmup_s`` and ``students``
-        (the :class:`Student` records).
+        (server CPU seconds per student per minute), ``warmup_s``, ``host_loop_s`` (the host's
+        speed gauge before the run, :func:`host_loop_s`), ``steal`` (the share of CPU time
+        stolen by the hypervisor from the warm-up to the end) and ``students`` (the
+        :class:`Student` records).
     """
     if isinstance(students, bool) or not isinstance(students, int) or students < 1:
         raise ValueError(f"students must be an integer >= 1, got {students!r}")
@@ -635,6 +667,9 @@ def bench_classroom(
             f"classroom bench: {students} students for {minutes:g} min (seed {seed}), {kernels} kernels, "
             f"{settings.slots} solve(s) at a time, port {port}"
         )
+        loop_s = host_loop_s()
+        say(f"host gauge: {GAUGE_LOOP:.0e} rounds of a Python loop in {loop_s:.2f} s")
+        steal = StealClock()
         with open(log_file, "w") as log:
             proc = start_server(settings, log)
         sampler = None
@@ -721,6 +756,8 @@ def bench_classroom(
         load_average=os.getloadavg(),
         cpu_per_student=cpu,
         warmup_s=warmup,
+        host_loop_s=loop_s,
+        steal=steal.share(),
         wall_s=wall,
         students=roster,
         slots=settings.slots,
@@ -763,6 +800,10 @@ def bench_classroom(
         f"the same cores, at niceness {GENERATOR_NICE}); machine load average at the end "
         f"{out['load_average'][0]:.1f} (1 min), {os.cpu_count()} cores"
     )
+    say(
+        f"  host                       the gauge's loop in {loop_s:.2f} s before the run; steal "
+        f"{out['steal']:.1%} of the CPU time from the warm-up to the end"
+    )
     return out
 
 
@@ -791,6 +832,8 @@ _RECORDED = (
     "kernel_rss_mb",
     "cpu_per_student",
     "warmup_s",
+    "host_loop_s",
+    "steal",
     "wall_s",
     "slots",
     "kernels_left",
