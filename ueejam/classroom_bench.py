@@ -277,8 +277,9 @@ class _Sampler(threading.Thread):
 
 
 #: The host's speed gauge: a fixed pure-Python loop (``s += i * i`` this many times), timed
-#: before each run, while the machine is idle. The same shared 2-core machine has taken
-#: 1.0 s and 4.7 s for it on different days; a run's times are read against it.
+#: in a function, before each run, while the machine is idle. The same shared 2-core machine
+#: has run such a loop nearly 5 times slower on one day than on another; a run's times are
+#: read against it.
 GAUGE_LOOP = 10_000_000
 
 
