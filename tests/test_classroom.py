@@ -556,20 +556,17 @@ def test_the_packaged_runs_are_complete():
         assert r["runs"][r["median_run"]]["first"] == r["first"]
 
 
-def test_the_host_gauge_times_its_loop_and_steal_is_the_stolen_share_of_all_cpu_time(monkeypatch):
+def test_the_host_gauge_times_its_loop_and_steal_is_the_stolen_share_of_all_cpu_time():
     from collections import namedtuple
 
-    import ueejam.classroom_bench as cb
+    from ueejam.classroom_bench import host_loop_s, steal_share
 
-    assert cb.host_loop_s(1000) < cb.host_loop_s(1_000_000)  # the loop's time grows with its rounds
+    assert host_loop_s(1000) < host_loop_s(1_000_000)  # the loop's time grows with its rounds
     times = namedtuple("scputimes", "user system idle steal")
-    readings = iter([times(10.0, 5.0, 80.0, 5.0), times(40.0, 10.0, 130.0, 20.0)])
-    monkeypatch.setattr(cb.psutil, "cpu_times", lambda: next(readings))
-    clock = cb.StealClock()
-    assert clock.share() == pytest.approx(15.0 / 100.0, rel=1e-12)  # 15 s of steal in 100 s of CPU time
+    before, after = times(10.0, 5.0, 80.0, 5.0), times(40.0, 10.0, 130.0, 20.0)
+    assert steal_share(before, after) == pytest.approx(15.0 / 100.0, rel=1e-12)  # 15 s of steal in 100 s of CPU time
     no_steal = namedtuple("scputimes", "user system idle")  # a kernel that reports no steal
-    readings = iter([no_steal(1.0, 1.0, 1.0), no_steal(2.0, 2.0, 2.0)])
-    assert cb.StealClock().share() == 0.0
+    assert steal_share(no_steal(1.0, 1.0, 1.0), no_steal(2.0, 2.0, 2.0)) == 0.0
 
 
 def test_the_bench_counts_the_server_s_errors_not_its_warnings():

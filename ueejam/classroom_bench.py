@@ -28,7 +28,7 @@ server's log in :data:`SERVER_LOG_ERRORS`), the server's memory at the end and a
 peak (the sum of the resident set sizes of the server and its kernels, and their
 proportional set size, which counts shared pages once), and its CPU time per student; and
 how fast the host was: :func:`host_loop_s` timed before the run, and the share of CPU time
-stolen by the hypervisor during it (:class:`StealClock`).
+stolen by the hypervisor during it (:func:`steal_share`).
 """
 
 from __future__ import annotations
@@ -292,17 +292,11 @@ def host_loop_s(n: int = GAUGE_LOOP) -> float:
     return time.perf_counter() - t0
 
 
-class StealClock:
-    """The share of the machine's CPU time that its hypervisor gave to others (steal) since it was made."""
-
-    def __init__(self) -> None:
-        self._t0 = psutil.cpu_times()
-
-    def share(self) -> float:
-        """Steal over all CPU time since this clock was made (0 where the kernel reports none)."""
-        t1 = psutil.cpu_times()
-        total = sum(t1) - sum(self._t0)
-        return (getattr(t1, "steal", 0.0) - getattr(self._t0, "steal", 0.0)) / total if total > 0 else 0.0
+def steal_share(before, after) -> float:
+    """The share of all CPU time between two ``psutil.cpu_times()`` readings that the machine's
+    hypervisor gave to others (steal); 0 where the kernel reports no steal."""
+    total = sum(after) - sum(before)
+    return (getattr(after, "steal", 0.0) - getattr(before, "steal", 0.0)) / total if total > 0 else 0.0
 
 
 def _wait_kernels(pid: int, target: int, timeout: float) -> int:
@@ -670,7 +664,7 @@ def bench_classroom(
         )
         loop_s = host_loop_s()
         say(f"host gauge: {GAUGE_LOOP:.0e} rounds of a Python loop in {loop_s:.2f} s")
-        steal = StealClock()
+        cpu_times0 = psutil.cpu_times()
         with open(log_file, "w") as log:
             proc = start_server(settings, log)
         sampler = None
@@ -758,7 +752,7 @@ def bench_classroom(
         cpu_per_student=cpu,
         warmup_s=warmup,
         host_loop_s=loop_s,
-        steal=steal.share(),
+        steal=steal_share(cpu_times0, psutil.cpu_times()),
         wall_s=wall,
         students=roster,
         slots=settings.slots,
