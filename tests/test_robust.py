@@ -306,3 +306,23 @@ def test_cli_solve_reads_jammer_radius_from_the_scenario_file(tmp_path):
     worst = ueejam.evaluate_worst_case(s, traj["q"], traj["v"], traj["a"]).energy_efficiency
     assert "EE, jammers at their worst" in res.stdout and f"{worst:.6g}" in res.stdout
     assert "radii 80 m; robust design" in res.stdout
+
+
+placement = st.tuples(st.floats(-800.0, 800.0), st.floats(-300.0, 1300.0))
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    channel=st.sampled_from(sorted(ueejam.channel.CHANNELS)),
+    placements=st.lists(st.tuples(placement, placement, placement), min_size=1, max_size=4),
+)
+def test_placement_efficiency_is_evaluate_at_each_placement_for_every_channel(channel, placements):
+    """The docstring's promise, under every channel: entry k is evaluate() with the jammers at placement k."""
+    from ueejam.robust import placement_efficiency
+
+    s = Scenario(T=40.0, dt=2.0, jammers=((0.0, 0.0), (500.0, 500.0), (300.0, 800.0)), channel=channel)
+    t = ueejam.straight_line(s)
+    P = np.array(placements, dtype=float)
+    ee = placement_efficiency(s, t.q, t.v, t.a, P)
+    expected = [ueejam.evaluate(s.replace(jammers=p), t.q, t.v, t.a).energy_efficiency for p in P]
+    np.testing.assert_allclose(ee, expected, rtol=1e-12)

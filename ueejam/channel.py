@@ -143,14 +143,6 @@ def inverse_gain_of_rho(channel: str, rho, H: float) -> np.ndarray:
     return (rho + H**2) / gain_factor(channel, rho, H)
 
 
-def inverse_gain(scenario: Scenario, q: np.ndarray, points: np.ndarray) -> np.ndarray:
-    """D = beta0 / g between the UAV at q (N, 2) and ground points (K, 2), shape (N, K), m^2."""
-    q = np.asarray(q, dtype=float).reshape(-1, 2)
-    points = np.asarray(points, dtype=float).reshape(-1, 2)
-    rho = np.sum((q[:, None, :] - points[None, :, :]) ** 2, axis=-1)
-    return inverse_gain_of_rho(scenario.channel, rho, scenario.H)
-
-
 def psi_slope(channel: str, rho, H: float) -> np.ndarray:
     """psi'(D(rho)) = 1 / D'(rho), the slope of the inverse function (m^2 per m^2); 0 above a node.
 

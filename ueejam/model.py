@@ -23,10 +23,16 @@ def distance_sq(q: np.ndarray, points: np.ndarray, H: float) -> np.ndarray:
 
 
 def inverse_gain(scenario: Scenario, q: np.ndarray, points: np.ndarray) -> np.ndarray:
-    """beta0 / g[n]: the squared distance in free space, D of :mod:`ueejam.channel` otherwise (m^2, (N, K))."""
-    if scenario.channel != channel.FREE_SPACE:
-        return channel.inverse_gain(scenario, q, points)
-    return distance_sq(q, points, scenario.H)
+    """beta0 / g[n] from ground points to the UAV at q (N, 2): m^2, shape (..., N, K) for points (..., K, 2).
+
+    The squared 3-D distance in free space, D of :mod:`ueejam.channel` for a LoS/NLoS
+    channel. Leading axes of ``points`` (e.g. many placements of the jammers) broadcast.
+    """
+    q = np.asarray(q, dtype=float).reshape(-1, 2)
+    points = np.asarray(points, dtype=float)
+    points = points.reshape(-1, 2) if points.ndim < 2 else points
+    rho = np.sum((q[:, None, :] - points[..., None, :, :]) ** 2, axis=-1)
+    return channel.inverse_gain_of_rho(scenario.channel, rho, scenario.H)
 
 
 def channel_gain(scenario: Scenario, q: np.ndarray, points: np.ndarray) -> np.ndarray:
@@ -69,15 +75,24 @@ def jammer_distance_sq(scenario: Scenario, q: np.ndarray, worst_case: bool = Fal
     return distance_sq(q, scenario.jammer_array, scenario.H)
 
 
+def jamming_plus_noise(scenario: Scenario, d: np.ndarray) -> np.ndarray:
+    """sum_m P_m beta0 / d_m[n] + sigma^2 (W) from the jammers' inverse gains d, shape (..., N, M) -> (..., N)."""
+    d = np.asarray(d, dtype=float)
+    jam = (scenario.beta0 / d) @ scenario.jammer_powers if scenario.M else 0.0
+    return jam + scenario.noise_power
+
+
 def interference_power(scenario: Scenario, q: np.ndarray, worst_case: bool = False) -> np.ndarray:
     """sum_m P_m g_mu[n] + sigma^2, jamming plus noise (W), shape (N,).
 
     ``worst_case``: every jammer at its disk's point nearest the UAV (see :func:`jammer_distance_sq`).
     """
-    q = np.asarray(q, dtype=float).reshape(-1, 2)
-    gain = scenario.beta0 / jammer_distance_sq(scenario, q, worst_case)
-    jam = gain @ scenario.jammer_powers if scenario.M else 0.0
-    return jam + scenario.noise_power
+    return jamming_plus_noise(scenario, jammer_distance_sq(scenario, q, worst_case))
+
+
+def rate_under(scenario: Scenario, q: np.ndarray, interference: np.ndarray) -> np.ndarray:
+    """R_su[n] = B log2(1 + P_s g_su[n] / I[n]) in bit/s, eq. (8), for an interference I of shape (..., N)."""
+    return scenario.bandwidth * np.log2(1 + signal_power(scenario, q) / interference)
 
 
 def sinr(scenario: Scenario, q: np.ndarray, worst_case: bool = False) -> np.ndarray:
@@ -90,7 +105,16 @@ def rate(scenario: Scenario, q: np.ndarray, worst_case: bool = False) -> np.ndar
 
     ``worst_case``: every jammer at its disk's point nearest the UAV.
     """
-    return scenario.bandwidth * np.log2(1 + sinr(scenario, q, worst_case))
+    return rate_under(scenario, q, interference_power(scenario, q, worst_case))
+
+
+def placement_rates(scenario: Scenario, q: np.ndarray, placements: np.ndarray) -> np.ndarray:
+    """The rate (8) of every slot with the jammers at each placement (bit/s), shape (n, N).
+
+    ``placements`` has shape (n, M, 2); row k equals ``rate(scenario.replace(jammers=placements[k]), q)``
+    under the scenario's channel.
+    """
+    return rate_under(scenario, q, jamming_plus_noise(scenario, inverse_gain(scenario, q, placements)))
 
 
 def propulsion_power(scenario: Scenario, v: np.ndarray, a: np.ndarray) -> np.ndarray:

@@ -44,8 +44,5 @@ def placement_efficiency(
     if placements.ndim != 3 or placements.shape[1:] != (s.M, 2):
         raise ValueError(f"placements must have shape (n, M, 2) = (n, {s.M}, 2), got {placements.shape}")
     metrics = model.evaluate(s, q, v, a)  # checks the trajectory; its energy serves every placement
-    q = np.asarray(q, dtype=float)
-    d = np.sum((q[None, :, None, :] - placements[:, None, :, :]) ** 2, axis=-1) + s.H**2  # (n, N, M)
-    interference = (s.beta0 / d) @ s.jammer_powers + s.noise_power  # (n, N), W
-    r = s.bandwidth * np.log2(1 + model.signal_power(s, q)[None, :] / interference)  # eq. (8), (n, N)
+    r = model.placement_rates(s, q, placements)  # (n, N), the scenario's channel
     return np.sum(r, axis=1) / 1e3 / metrics.energy_j
