@@ -9,7 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import ueejam
-from ueejam import channel, model
+from ueejam import bounds, channel, model
 from ueejam.subproblem import LENGTH_UNIT, ExpansionPoint, build
 
 LOS_CHANNELS = [name for name in channel.CHANNELS if name != channel.FREE_SPACE]
@@ -48,7 +48,7 @@ def test_free_space_gains_are_the_papers_exactly(small):
     )
     rho = np.array([0.0, 1e4, 1e6])
     np.testing.assert_array_equal(channel.inverse_gain_of_rho("free-space", rho, 100.0), rho + 1e4)
-    assert np.all(channel.curvature("free-space", 100.0, 1e8, rho, "below") == 0)
+    assert np.all(bounds.curvature("free-space", 100.0, 1e8, rho, "below") == 0)
 
 
 @pytest.mark.parametrize("name", LOS_CHANNELS)
@@ -88,11 +88,11 @@ def test_each_surrogate_is_a_global_bound_over_the_flight_area(name, H, side, no
     sqrt(rho_max)), half of them within 1.5 km of the node, where the curvature is.
     """
     s = ueejam.paper_case(4, H=H, channel=name)
-    rho_max = channel.flight_rho_max(s, node)
+    rho_max = bounds.flight_rho_max(s, node)
     radius = np.array([np.sqrt(rho_max), 1500.0])
     rho_f = (r_f * radius) ** 2
     rho = np.concatenate([(np.array(r) * radius[0]) ** 2, (np.array(r) * radius[1]) ** 2])
-    b = channel.psi_bound(s, node, rho_f, side)
+    b = bounds.psi_bound(s, node, rho_f, side)
     x = channel.inverse_gain_of_rho(name, rho, H)
     value = b(x[:, None])[:, 0]
     tol = 1e-9 * (rho + H**2)
@@ -109,12 +109,12 @@ def test_curvature_is_not_raised_by_a_finer_grid(name, monkeypatch):
     s = ueejam.paper_case(4, channel=name)
     src = np.array(s.source)
     rho_f = np.array([0.0, 50.0, 300.0, 800.0, 2000.0, 6000.0]) ** 2
-    rho_max = channel.flight_rho_max(s, src)
+    rho_max = bounds.flight_rho_max(s, src)
     for side in ("below", "above"):
-        c = channel.curvature(name, s.H, rho_max, rho_f, side)
-        monkeypatch.setattr(channel, "GRID_POINTS", 10 * channel.GRID_POINTS)
-        monkeypatch.setattr(channel, "CURVATURE_MARGIN", 1.0)
-        fine = channel.curvature(name, s.H, rho_max, rho_f, side)
+        c = bounds.curvature(name, s.H, rho_max, rho_f, side)
+        monkeypatch.setattr(bounds, "GRID_POINTS", 10 * bounds.GRID_POINTS)
+        monkeypatch.setattr(bounds, "CURVATURE_MARGIN", 1.0)
+        fine = bounds.curvature(name, s.H, rho_max, rho_f, side)
         monkeypatch.undo()
         assert np.all(fine <= c * (1 + 1e-12))
 
@@ -155,8 +155,8 @@ def test_the_general_surrogates_reduce_to_the_papers_in_free_space(small_two_jam
     ref = sp.solve(lam)
     var = sp.variables
     con = dict(sp.constraints)
-    con["(13)"] = channel.source_constraint(s, point.q, var["q"], var["l"], LENGTH_UNIT)
-    con["(23)"] = channel.jammer_constraint(s, point.q, var["q"], var["delta"], LENGTH_UNIT)
+    con["(13)"] = bounds.source_constraint(s, point.q, var["q"], var["l"], LENGTH_UNIT)
+    con["(23)"] = bounds.jammer_constraint(s, point.q, var["q"], var["delta"], LENGTH_UNIT)
     sp.problem = cp.Problem(sp.problem.objective, [c for group in con.values() for c in group])
     alt = sp.solve(lam)
     assert alt.objective == pytest.approx(ref.objective, rel=1e-6)

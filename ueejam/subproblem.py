@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 import cvxpy as cp
 import numpy as np
 
-from . import channel, model
+from . import bounds, channel, model
 from .bounds import rate_lower_bound, speed_sq_lower_bound, worst_case_distance_sq_lower_bound
 from .scenario import Scenario
 
@@ -290,7 +290,7 @@ def build(scenario: Scenario, point: ExpansionPoint, objective: str = "ee", boun
     dist_s = cp.sum(cp.square(q - src[None, :]), axis=1) + H**2
     con["(13)"] = [cp.multiply(dist_s, ell**2 / (s.P_s * s.beta0 * point.L)) <= l]
     if s.channel != channel.FREE_SPACE:  # LoS/NLoS: rho_s(q) <= a lower bound of psi(P_s beta0 L)
-        con["(13)"] = channel.source_constraint(s, point.q, q, l, ell)
+        con["(13)"] = bounds.source_constraint(s, point.q, q, l, ell)
     if M:
         # (19) sum_m P_m beta0 / d_m[n] + sigma^2 <= I[n], divided by I_f[n]
         jam_coef = s.jammer_powers[None, :] * s.beta0 / (point.d * point.I[:, None])
@@ -300,7 +300,7 @@ def build(scenario: Scenario, point: ExpansionPoint, objective: str = "ee", boun
         q_l = worst_case_distance_sq_lower_bound(q, q_f, jam, H if bound_height else 0.0, s.jammer_radii / ell)
         con["(23)"] = [cp.multiply(point.d / ell**2, delta) <= q_l]  # d_m[n] <= q^l_{u,m}[n]
         if s.channel != channel.FREE_SPACE:  # LoS/NLoS: an upper bound of psi(d_m[n]) <= q^l_{u,m}[n]
-            con["(23)"] = channel.jammer_constraint(s, point.q, q, delta, ell)
+            con["(23)"] = bounds.jammer_constraint(s, point.q, q, delta, ell)
     else:
         con["(14)"] = [s.noise_power / point.I <= i]  # no jammers: sigma^2 <= I[n]
 
