@@ -29,8 +29,8 @@ from pathlib import Path
 import pytest
 
 # the browser (Debian's headless Chromium), its flags and the loopback-only rule, shared with the classroom bench
-from ueejam.classroom_bench import CHROMIUM, CHROMIUM_ARGS, CHROMIUM_MISSING
-from ueejam.classroom_bench import is_local as _is_local
+from benchmarks.classroom import CHROMIUM, CHROMIUM_ARGS, CHROMIUM_MISSING
+from benchmarks.classroom import is_local as _is_local
 
 
 def require_chromium() -> Path:

@@ -243,12 +243,13 @@ def test_the_printed_jammer_bound_excludes_the_expansion_point(small_two_jammers
 
 
 def test_the_benchmarks_straightforward_runs_build_every_problem_again_and_solve_the_same(small, monkeypatch):
-    from ueejam import bench, subproblem
+    from benchmarks import solver
+    from ueejam import subproblem
 
     builds = []
     real = subproblem.build
-    monkeypatch.setattr(bench, "build", lambda *args: builds.append(1) or real(*args))
-    plain = ueejam.algorithms.solve_with(small, "max-ee", bench.STRAIGHTFORWARD, builder=bench._BuiltEverySolve)
-    ours = ueejam.solve(small, "max-ee", options=bench.STRAIGHTFORWARD)
+    monkeypatch.setattr(solver, "build", lambda *args: builds.append(1) or real(*args))
+    plain = ueejam.algorithms.solve_with(small, "max-ee", solver.STRAIGHTFORWARD, builder=solver._BuiltEverySolve)
+    ours = ueejam.solve(small, "max-ee", options=solver.STRAIGHTFORWARD)
     assert len(builds) == plain.solves == ours.solves > len(ours.history)  # one build per convex solve
     np.testing.assert_allclose(plain.q, ours.q, atol=1e-6)

@@ -34,7 +34,8 @@ from browser_support import chromium_page, overflowing, serve_directory, text_co
 from notebook_support import ROOT
 from PIL import Image
 
-from ueejam import plotting, table1
+from ueejam import plotting
+from ueejam.paper import table1
 
 pytestmark = [pytest.mark.browser, pytest.mark.notebook]
 ARTIFACTS = ROOT / "test-artifacts" / "book"

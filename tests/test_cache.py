@@ -64,7 +64,7 @@ def _edited_key(tmp_path, module: str) -> tuple[str, str]:
     return before, cache_mod.source_hash(copy)
 
 
-@pytest.mark.parametrize("module", ["plotting", "widgets", "explorer", "cli", "table1"])
+@pytest.mark.parametrize("module", ["plotting", "classroom/widgets", "classroom/explorer", "cli", "paper/table1"])
 def test_editing_a_module_that_cannot_change_a_solution_keeps_the_key(tmp_path, module):
     before, after = _edited_key(tmp_path, module)
     assert after == before

@@ -21,9 +21,9 @@ import pytest
 
 import ueejam
 from ueejam.cache import ResultCache, private_directory
-from ueejam.classroom import ENV_DIR, ENV_SLOTS, ClassResults, Classroom, ServerSettings, start_server
-from ueejam.explorer import Explorer
-from ueejam.solvequeue import SolveQueue
+from ueejam.classroom.explorer import Explorer
+from ueejam.classroom.server import ENV_DIR, ENV_SLOTS, ClassResults, Classroom, ServerSettings, start_server
+from ueejam.classroom.solvequeue import SolveQueue
 from ueejam.subproblem import SolverError
 
 T, DT = 60.0, 2.0
@@ -84,7 +84,7 @@ def _overlap(intervals: list[tuple[float, float]]) -> int:
 
 _HOLDER = """
 import sys, time
-from ueejam.solvequeue import SolveQueue
+from ueejam.classroom.solvequeue import SolveQueue
 q = SolveQueue(sys.argv[1], slots=2)
 with q.turn().hold() as granted:
     t0 = time.time()
@@ -290,7 +290,7 @@ def test_a_refused_setting_or_a_failed_solve_stays_with_its_student(classroom, m
     a.set(T=6.0)
     assert not a.update() and "T is too short" in a.error
     assert a.shown_scenario.T == T  # the last good result stays
-    import ueejam.explorer as explorer_module
+    import ueejam.classroom.explorer as explorer_module
 
     def fail(*args, **kwargs):
         raise SolverError("solver status: infeasible (injected)")
@@ -307,7 +307,7 @@ def test_a_refused_setting_or_a_failed_solve_stays_with_its_student(classroom, m
 
 def test_the_widget_says_queued_while_the_class_solver_is_busy(classroom):
     pytest.importorskip("ipywidgets")
-    from ueejam.widgets import ExplorerApp
+    from ueejam.classroom.widgets import ExplorerApp
 
     holder = classroom.queue.turn()
     with holder.hold() as granted:
@@ -353,7 +353,7 @@ def test_the_server_preheats_a_pool_culls_and_shares_one_directory(tmp_path):
         "--port=9000",
         "--MappingKernelManager.cull_connected=False",
         "--VoilaConfiguration.show_tracebacks=False",
-        "--VoilaConfiguration.multi_kernel_manager_class=ueejam.voila_kernels.ClassKernelManager",
+        "--VoilaConfiguration.multi_kernel_manager_class=ueejam.classroom.voila_kernels.ClassKernelManager",
         "--KernelManager.transport=ipc",  # Unix sockets: no TCP ports for a pool to race for
     ):
         assert flag in argv
@@ -371,7 +371,7 @@ def test_a_pool_kernel_waits_for_its_notebook_s_output_and_fails_loudly_past_the
     cores (pages with no widgets); the server waits IOPUB_TIMEOUT_S and then fails the cell."""
     from voila.execute import VoilaExecutor
 
-    from ueejam.classroom import IOPUB_TIMEOUT_S
+    from ueejam.classroom.server import IOPUB_TIMEOUT_S
 
     argv = ServerSettings(directory=tmp_path / "class").argv()
     assert f"--VoilaExecutor.iopub_timeout={IOPUB_TIMEOUT_S:g}" in argv
@@ -381,11 +381,11 @@ def test_a_pool_kernel_waits_for_its_notebook_s_output_and_fails_loudly_past_the
 
 
 def test_the_single_visitor_voila_json_waits_for_the_notebook_s_output_as_the_class_server_does():
-    """``voila notebooks/explorer-app.ipynb`` from the repository reads voila.json: its pre-heated kernel
+    """``voila ueejam/classroom/explorer-app.ipynb`` from the repository reads voila.json: its pre-heated kernel
     lost the widgets' output after Voila's 4 s wait on a slow host (a page with no figure), as a class's did."""
     from voila.app import Voila
 
-    from ueejam.classroom import IOPUB_TIMEOUT_S
+    from ueejam.classroom.server import IOPUB_TIMEOUT_S
 
     app = Voila()
     app.load_config_file("voila", path=[str(Path(__file__).resolve().parents[1])])
@@ -417,7 +417,7 @@ def _ready(kernel_id: str) -> concurrent.futures.Future:
 def test_a_kernel_handed_to_a_page_is_not_culled_before_the_page_connects():
     """The culler must not shut down a kernel that a page took but has not connected to yet."""
     pytest.importorskip("jupyter_server")
-    from ueejam.voila_kernels import ClassKernelManager
+    from ueejam.classroom.voila_kernels import ClassKernelManager
 
     km = ClassKernelManager(page_connect_timeout=300.0)
     long_ago = datetime.now(UTC) - timedelta(hours=1)
@@ -451,7 +451,7 @@ def _record(students: int, **over) -> dict:
 
 
 def test_recorded_runs_replace_the_run_of_the_same_class_size(tmp_path):
-    from ueejam.classroom_bench import load_records, save_record
+    from ueejam.classroom.records import load_records, save_record
 
     path = tmp_path / "runs.json"
     save_record(_record(30, errors=3), path)
@@ -465,7 +465,7 @@ def test_recorded_runs_replace_the_run_of_the_same_class_size(tmp_path):
 def _run(students: int, first_p95: float, errors: int = 0, seen: float = 0.0) -> dict:
     """One bench run's result as :func:`bench_classroom` returns it, with made-up figures: the first
     figure's p95 by the page's clock, and by the bench's, ``seen`` s later."""
-    from ueejam.classroom_bench import _RECORDED
+    from benchmarks.classroom import _RECORDED
 
     out = {name: dict(n=students, median=i, p95=i, worst=i) for i, name in enumerate(_RECORDED)}
     out["first_page"] = dict(n=students, median=first_p95 / 2, p95=first_p95, worst=first_p95 + 1)
@@ -475,7 +475,7 @@ def _run(students: int, first_p95: float, errors: int = 0, seen: float = 0.0) ->
 
 
 def test_a_record_keeps_every_run_and_the_figures_of_its_median_run():
-    from ueejam.classroom_bench import record_of
+    from benchmarks.classroom import record_of
 
     # the median run by what the students waited (the page's clock), not by the bench's view
     record = record_of([_run(30, 23.3), _run(30, 14.8, errors=1, seen=20.0), _run(30, 16.3)], 3.0, 0)
@@ -494,8 +494,8 @@ def test_a_record_keeps_every_run_and_the_figures_of_its_median_run():
 
 
 def test_bench_classroom_repeat_shows_the_runs_before_a_failed_one_and_records_nothing(monkeypatch, tmp_path, capsys):
-    import ueejam.classroom_bench as cb
-    from ueejam.cli import main
+    import benchmarks.classroom as cb
+    from benchmarks.__main__ import main
 
     done = []
 
@@ -511,7 +511,7 @@ def test_bench_classroom_repeat_shows_the_runs_before_a_failed_one_and_records_n
 
     monkeypatch.setattr(cb, "bench_classroom", bench)
     path = tmp_path / "record.json"
-    assert main(["bench-classroom", "--students", "3", "--repeat", "3", "--record", str(path)]) == 2
+    assert main(["classroom", "--students", "3", "--repeat", "3", "--record", str(path)]) == 2
     out, err = capsys.readouterr()
     assert err.strip() == "error: the server never warmed"
     assert "run 2 of 3 failed; nothing recorded" in out
@@ -529,7 +529,7 @@ def test_bench_classroom_repeat_shows_the_runs_before_a_failed_one_and_records_n
 
 
 def test_a_class_of_200_is_scaled_per_student_from_a_run():
-    from ueejam.classroom_bench import SPARE_KERNELS, class_needs
+    from ueejam.classroom.records import SPARE_KERNELS, class_needs
 
     need = class_needs(_record(30), 200)
     assert need["kernels"] == 200 + SPARE_KERNELS
@@ -542,7 +542,7 @@ def test_a_class_of_200_is_scaled_per_student_from_a_run():
 
 def test_the_packaged_runs_are_complete():
     """The runs the book's explorer page shows: one per class size, each with what the page reads."""
-    from ueejam.classroom_bench import RECORDS, load_records
+    from ueejam.classroom.records import RECORDS, load_records
 
     runs = load_records(RECORDS)
     assert len({r["students"] for r in runs}) == len(runs) >= 1
@@ -559,7 +559,7 @@ def test_the_packaged_runs_are_complete():
 def test_the_host_gauge_times_its_loop_and_steal_is_the_stolen_share_of_all_cpu_time():
     from collections import namedtuple
 
-    from ueejam.classroom_bench import host_loop_s, steal_share
+    from benchmarks.host import host_loop_s, steal_share
 
     assert host_loop_s(1000) < host_loop_s(1_000_000)  # the loop's time grows with its rounds
     times = namedtuple("scputimes", "user system idle steal")
@@ -570,7 +570,7 @@ def test_the_host_gauge_times_its_loop_and_steal_is_the_stolen_share_of_all_cpu_
 
 
 def test_the_bench_counts_the_server_s_errors_not_its_warnings():
-    from ueejam.classroom_bench import server_log_errors
+    from benchmarks.classroom import server_log_errors
 
     log = "\n".join(
         [
@@ -592,7 +592,7 @@ def test_the_bench_counts_the_server_s_errors_not_its_warnings():
 def test_the_generator_s_own_sessions_are_lowered_and_the_server_s_is_not():
     """A browser in a session of its own has an autogroup of its own, where a process's niceness
     does not count against the server: lower_priority lowers that group, not the server's."""
-    from ueejam.classroom_bench import GENERATOR_NICE, _autogroup, lower_priority
+    from benchmarks.classroom import GENERATOR_NICE, _autogroup, lower_priority
 
     sleep = [sys.executable, "-c", "import time; time.sleep(60)"]
     server = subprocess.Popen(sleep)

@@ -1,6 +1,6 @@
 """A short class in headless Chromium: 3 students for 30 s against ``python -m ueejam classroom``.
 
-The load test of ``python -m ueejam bench-classroom`` (:func:`ueejam.classroom_bench.bench_classroom`),
+The load test of ``python -m benchmarks classroom`` (:func:`benchmarks.classroom.bench_classroom`),
 small: one student first sets an invalid flight time, the others only valid ones. Every
 student must see a first figure and at least one updated figure, the invalid setting
 must show that student the library's message, and every other student must get an
@@ -16,7 +16,8 @@ import json
 import pytest
 from browser_support import require_chromium
 
-from ueejam.classroom_bench import SPARE_KERNELS, bench_classroom, record_of
+from benchmarks.classroom import bench_classroom, record_of
+from ueejam.classroom.records import SPARE_KERNELS
 
 pytestmark = pytest.mark.browser
 

@@ -12,7 +12,7 @@ import pytest
 
 import ueejam
 from ueejam.model import SUMMARY_LABELS
-from ueejam.table1 import TOLERANCES
+from ueejam.paper.table1 import TOLERANCES
 
 
 def run(*args, cwd=None):
@@ -73,17 +73,17 @@ import sys
 sys.modules["ipywidgets"] = None  # importing it now fails, as when the explorer extra is not installed
 import ueejam
 from ueejam.cli import main
-from ueejam.table1 import run_table1, table1_rows
+from ueejam.paper.table1 import run_table1, table1_rows
 sol = ueejam.solve(ueejam.Scenario(T=20.0, dt=2.0), "max-ee")
 rows = table1_rows(run_table1(jobs=1, progress=False, scenario_overrides=dict(T=20.0, dt=2.0)))
 assert main(["scenario", "1"]) == 0
-print("EE", sol.metrics.energy_efficiency, "rows", len(rows), "GUI", "ueejam.widgets" in sys.modules)
+print("EE", sol.metrics.energy_efficiency, "rows", len(rows), "GUI", "ueejam.classroom.widgets" in sys.modules)
 """
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=tmp_path)
     assert res.returncode == 0, res.stdout + res.stderr
     assert "rows 12 GUI False" in res.stdout
     gui = subprocess.run(
-        [sys.executable, "-c", "import sys; sys.modules['ipywidgets'] = None; import ueejam.widgets"],
+        [sys.executable, "-c", "import sys; sys.modules['ipywidgets'] = None; import ueejam.classroom.widgets"],
         capture_output=True,
         text=True,
     )

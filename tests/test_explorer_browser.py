@@ -1,6 +1,6 @@
 """The classroom explorer served by Voila and driven in headless Chromium.
 
-Voila runs notebooks/explorer-app.ipynb on a loopback port, with the repository's voila.json
+Voila runs ueejam/classroom/explorer-app.ipynb on a loopback port, with the repository's voila.json
 (a pre-heated kernel: the app is built and its first result solved before anyone opens the
 page); the page must render its widgets
 with every request to another host aborted (Voila serves the widget JavaScript itself), and
@@ -29,12 +29,12 @@ from browser_support import chromium_page, free_port, require_chromium, wait_for
 
 import ueejam
 from ueejam.algorithms import LABELS
-from ueejam.widgets import EE_LABEL, TABLE1_LABEL
+from ueejam.classroom.widgets import EE_LABEL, TABLE1_LABEL
 
 pytestmark = pytest.mark.browser
 
 ROOT = Path(__file__).resolve().parents[1]
-NOTEBOOK = ROOT / "notebooks" / "explorer-app.ipynb"
+NOTEBOOK = ROOT / "ueejam" / "classroom" / "explorer-app.ipynb"
 ARTIFACTS = ROOT / "test-artifacts"
 PAGE_TIMEOUT_MS = 180_000  # kernel start, imports and the first cold solve
 SOLVE_TIMEOUT_MS = 120_000

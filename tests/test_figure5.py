@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ueejam import booktools, figure5
-from ueejam.figure5 import Figure5Setup
+from ueejam.paper import booktools, figure5
+from ueejam.paper.figure5 import Figure5Setup
 
 
 @pytest.mark.parametrize(
@@ -93,6 +93,6 @@ def test_import_ueejam_does_not_need_myst_nb():
     import subprocess
     import sys
 
-    code = "import sys; sys.modules['myst_nb'] = None; import ueejam, ueejam.booktools, ueejam.figure5; print('ok')"
+    code = "import sys; sys.modules['myst_nb'] = None; import ueejam.paper.booktools, ueejam.paper.figure5; print('ok')"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert out.stdout.strip() == "ok", out.stderr

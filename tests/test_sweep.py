@@ -10,7 +10,7 @@ import pytest
 
 import ueejam
 from ueejam.cache import ResultCache
-from ueejam.sweep import Task, computation, run_tasks
+from ueejam.sweeps import Task, computation, run_tasks
 
 
 def test_random_jammers_in_the_square_and_reproducible():

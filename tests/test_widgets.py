@@ -14,10 +14,10 @@ import pytest
 from matplotlib.patches import Circle
 
 import ueejam
-from ueejam.bench import bench_explorer
-from ueejam.explorer import EE_LABEL, TABLE1_LABEL, Explorer
-from ueejam.widgets import ExplorerApp
-from ueejam.worker import LatestWorker
+from benchmarks.solver import bench_explorer
+from ueejam.classroom.explorer import EE_LABEL, TABLE1_LABEL, Explorer
+from ueejam.classroom.widgets import ExplorerApp
+from ueejam.classroom.worker import LatestWorker
 
 T, DT = 60.0, 2.0
 TIMEOUT = 120  # s, for waits on the worker (a cold solve here takes about 1 s)
@@ -211,7 +211,7 @@ def test_solver_failure_is_reported_not_raised(ex, monkeypatch):
     def fail(*args, **kwargs):
         raise ueejam.SolverError("the convex subproblem ended with status 'infeasible'", status="infeasible")
 
-    monkeypatch.setattr("ueejam.explorer.solve", fail)
+    monkeypatch.setattr("ueejam.classroom.explorer.solve", fail)
     ex.move_jammer(0, x=100.0)
     assert not ex.update()
     assert ex.error == "the convex subproblem ended with status 'infeasible'"

@@ -12,7 +12,7 @@ from .model import Metrics, evaluate, evaluate_worst_case
 from .options import NAMED_STARTS, STRATEGIES, SolveOptions
 from .scenario import PAPER_CASES, Scenario, paper_case
 from .subproblem import SolverError
-from .sweep import random_jammers, sweep
+from .sweeps import random_jammers, sweep
 
 __version__ = "0.1.0"
 

@@ -382,7 +382,7 @@ def solve_with(
     """:func:`ueejam.solve` with its options as one :class:`ueejam.SolveOptions`, and the subproblem ``builder``.
 
     ``builder(scenario, point, objective, bound_height)`` makes the convex problem (25) of
-    each SCA iteration (default :func:`ueejam.subproblem.build`); ``ueejam.bench``
+    each SCA iteration (default :func:`ueejam.subproblem.build`); ``benchmarks.solver``
     passes one that builds the problem again for every solve.
     """
     t0, solves0, solver_time0 = time.perf_counter(), SOLVE_COUNTER.solves, SOLVE_COUNTER.solver_time
@@ -597,3 +597,15 @@ def _best(p: _Problem, runs: list[tuple[str, _Run]], wall_time: float, solves: i
         total_solves=solves,
         total_solver_time=solver_time,
     )
+
+
+def design_max_ee(scenario: Scenario, free_space: Solution) -> Solution:
+    """Max EE for a scenario's channel: the default solve, and SCA from the free-space design; the better.
+
+    The free-space design (the paper's) satisfies (1)-(7) under any channel, and no SCA
+    step lowers the EE of its start, so the result is never below that design flown in
+    this channel; the default solve keeps the benchmark guarantee.
+    """
+    own = solve(scenario, "max-ee")
+    warm = solve(scenario, "max-ee", start=free_space.trajectory, guarantee=False)
+    return max((own, warm), key=lambda sol: sol.metrics.energy_efficiency)

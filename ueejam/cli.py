@@ -1,4 +1,12 @@
-"""Command line: ``python -m ueejam {table1,solve,scenario,bench,bench-explorer,bench-robust}``."""
+"""Command line: ``python -m ueejam COMMAND`` (or ``ueejam COMMAND``).
+
+- table1: reproduce Table I (12 runs at dt = 0.5 s), paper against ours; writes CSV, JSON, trajectories
+- solve: solve one scenario from a TOML or JSON file
+- scenario: print a Table I case as a scenario file
+- classroom: serve the classroom explorer to a class (``ueejam[explorer]``)
+
+The benchmarks (solver, explorer, robust, channel, classroom) are ``python -m benchmarks`` (repository root).
+"""
 
 from __future__ import annotations
 
@@ -13,10 +21,11 @@ from .algorithms import ALGORITHMS, solve
 from .cache import ResultCache, default_directory
 from .model import SUMMARY_LABELS
 from .options import NAMED_STARTS, STRATEGIES, SolveOptions
-from .scenario import Scenario, paper_case
+from .scenario import PAPER_CASES, Scenario, paper_case
 
 
-def _positive_int(text: str) -> int:
+def positive_int(text: str) -> int:
+    """argparse type: an integer >= 1."""
     value = int(text)
     if value < 1:
         raise argparse.ArgumentTypeError(f"must be an integer >= 1, got {text}")
@@ -33,7 +42,7 @@ def _add_cache_args(p: argparse.ArgumentParser) -> None:
 
 
 def cmd_table1(args) -> int:
-    from .table1 import CHECKS, check_table1, format_table1, run_table1, table1_rows, write_table1
+    from .paper.table1 import CHECKS, check_table1, format_table1, run_table1, table1_rows, write_table1
 
     t0 = time.perf_counter()
     solutions = run_table1(jobs=args.jobs, cache=_cache(args), strategy=args.strategy)
@@ -98,38 +107,15 @@ def cmd_scenario(args) -> int:
     return 0
 
 
-def cmd_bench(args) -> int:
-    from .bench import run_bench
-
-    return run_bench(jobs=args.jobs, large=not args.skip_large)
-
-
-def cmd_bench_explorer(args) -> int:
-    from .bench import bench_explorer
-
-    bench_explorer(changes=args.changes, dt=args.dt)
-    return 0
-
-
-def cmd_bench_robust(args) -> int:
-    from .bench import run_bench_robust
-
-    return run_bench_robust(case=args.case, radius=args.radius)
-
-
-def cmd_bench_channel(args) -> int:
-    from .bench_channel import run_bench_channel
-
-    return run_bench_channel(case=args.case, channel=args.channel, every=args.all)
-
-
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m ueejam", description=__doc__)
+    parser = argparse.ArgumentParser(
+        prog="python -m ueejam", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     sub = parser.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("table1", help="reproduce Table I (12 runs at dt = 0.5 s)")
     p.add_argument("--out", default="table1-out", metavar="DIR", help="output directory (default table1-out)")
-    p.add_argument("--jobs", type=_positive_int, default=None, help="parallel processes (default: all cores)")
+    p.add_argument("--jobs", type=positive_int, default=None, help="parallel processes (default: all cores)")
     p.add_argument("--strategy", choices=STRATEGIES, default=SolveOptions().strategy)
     _add_cache_args(p)
     p.set_defaults(func=cmd_table1)
@@ -149,31 +135,12 @@ def main(argv: list[str] | None = None) -> int:
     p.set_defaults(func=cmd_solve)
 
     p = sub.add_parser("scenario", help="print a Table I case as a TOML scenario file")
-    p.add_argument("case", type=int, choices=(1, 2, 3, 4))
+    p.add_argument("case", type=int, choices=tuple(PAPER_CASES))
     p.set_defaults(func=cmd_scenario)
 
-    p = sub.add_parser("bench", help="time Table I: our strategy against the straightforward one")
-    p.add_argument("--jobs", type=_positive_int, default=None, help="parallel processes for ours (default: all cores)")
-    p.add_argument("--skip-large", action="store_true", help="skip the N = 400, M = 3 per-run figures")
-    p.set_defaults(func=cmd_bench)
+    from .classroom.server import add_commands as add_classroom_commands
 
-    p = sub.add_parser("bench-explorer", help="time the classroom explorer's re-solve after small changes")
-    p.add_argument("--changes", type=_positive_int, default=12, help="number of small changes (default 12)")
-    p.add_argument("--dt", type=float, choices=(2.0, 1.0, 0.5), default=2.0, help="slot length in s (default 2)")
-    p.set_defaults(func=cmd_bench_explorer)
-
-    p = sub.add_parser("bench-robust", help="time a robust Max-EE solve (jammers in disks) against today's")
-    p.add_argument("--case", type=int, choices=(1, 2, 3, 4), default=3, help="Table I case (default 3)")
-    p.add_argument("--radius", type=float, default=100.0, help="radius of every jammer's disk in m (default 100)")
-    p.set_defaults(func=cmd_bench_robust)
-    p = sub.add_parser("bench-channel", help="time a LoS/NLoS Max-EE solve against the free-space one")
-    p.add_argument("--case", type=int, choices=(1, 2, 3, 4), default=4, help="Table I case (default 4)")
-    p.add_argument("--channel", default="al-hourani-urban", help="LoS/NLoS channel (default al-hourani-urban)")
-    p.add_argument("--all", action="store_true", help="also compare EEs in every case and environment")
-    p.set_defaults(func=cmd_bench_channel)
-    from .classroom import add_commands as add_classroom_commands  # classroom, bench-classroom
-
-    add_classroom_commands(sub, _positive_int)
+    add_classroom_commands(sub, positive_int)
 
     args = parser.parse_args(argv)
     try:

@@ -31,6 +31,7 @@ from matplotlib.figure import Figure
 from matplotlib.text import Text
 
 from . import model
+from .algorithms import LABELS
 from .scenario import Scenario
 
 #: Line styles of the three algorithms, used by every figure.
@@ -486,3 +487,19 @@ def plot_jammer_disks(scenario: Scenario, ax=None, radius: float | Sequence[floa
             ax.add_patch(Circle(tuple(centre), r, label="jammer disks" if m == 0 else None, **kw))
     ax.autoscale_view()
     return ax
+
+
+def ee_sentence(ee: Mapping[str, float], best: str = "max-ee", other: str = "max-throughput") -> str:
+    """One sentence on what the EEs (physical kbit/J per algorithm) mean: ``best``'s, and how many times ``other``'s.
+
+    "Max EE delivers 3.49 kbit per joule, 3.7 times Max Throughput"; with only one of the
+    two, that one's EE; empty without either.
+    """
+    if best not in ee:
+        best, other = other, best
+    if best not in ee:
+        return ""
+    text = f"{LABELS[best]} delivers {ee[best]:.2f} kbit per joule"
+    if other in ee and ee[other] > 0:
+        text += f", {ee[best] / ee[other]:.1f} times {LABELS[other]}"
+    return text

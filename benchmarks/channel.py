@@ -1,8 +1,8 @@
-"""``python -m ueejam bench-channel``: a LoS/NLoS Max-EE solve against the free-space one, side by side.
+"""``python -m benchmarks channel``: a LoS/NLoS Max-EE solve against the free-space one, side by side.
 
 Both run :func:`ueejam.solve` with its defaults (benchmarks for the guarantee included)
 on one Table I case, with no result cache. ``--all`` also compares, in every case and
-environment, the design for the channel (:func:`design_max_ee`) with the free-space
+environment, the design for the channel (:func:`ueejam.algorithms.design_max_ee`) with the free-space
 design evaluated under it.
 Speed is measured here, not in the tests: the figures vary with the machine's load.
 """
@@ -11,25 +11,13 @@ from __future__ import annotations
 
 import time
 
-from .algorithms import solve
-from .channel import CHANNELS, FREE_SPACE
-from .model import evaluate
-from .scenario import PAPER_CASES, paper_case
+from ueejam.algorithms import design_max_ee, solve
+from ueejam.channel import CHANNELS, FREE_SPACE
+from ueejam.model import evaluate
+from ueejam.scenario import PAPER_CASES, paper_case
 
 #: The LoS/NLoS environment of the chapter and the default of the benchmark.
 DEFAULT_CHANNEL = "al-hourani-urban"
-
-
-def design_max_ee(scenario, free_space):
-    """Max EE for a scenario's channel: the default solve, and SCA from the free-space design; the better.
-
-    The free-space design (the paper's) satisfies (1)-(7) under any channel, and no SCA
-    step lowers the EE of its start, so the result is never below that design flown in
-    this channel; the default solve keeps the benchmark guarantee.
-    """
-    own = solve(scenario, "max-ee")
-    warm = solve(scenario, "max-ee", start=free_space.trajectory, guarantee=False)
-    return max((own, warm), key=lambda sol: sol.metrics.energy_efficiency)
 
 
 def _timed(scenario):

@@ -10,7 +10,7 @@ finds the class's directory in :data:`ENV_DIR` and shares through it (see
   loads it (:class:`ClassResults`);
 - the solver: at most one solve per CPU core at a time across the class, first come
   first served, a student's newer change taking the place of their older queued one
-  (:class:`ueejam.solvequeue.SolveQueue`); the explorer shows "queued" meanwhile.
+  (:class:`ueejam.classroom.solvequeue.SolveQueue`); the explorer shows "queued" meanwhile.
 
 The directory holds pickles, so it must be writable by the server's user alone
 (:func:`ueejam.cache.private_directory`: created 0700, refused otherwise). Students send
@@ -35,21 +35,21 @@ from typing import Any
 
 import joblib
 
-from .cache import code_version, default_directory, private_directory
-from .scenario import Scenario
+from ..cache import code_version, default_directory, private_directory
+from ..scenario import Scenario
 from .solvequeue import SolveQueue, Turn, default_slots
 
 #: Environment variable naming the class's shared directory (set by :func:`serve` for every kernel).
 ENV_DIR = "UEEJAM_CLASSROOM_DIR"
 #: Environment variable with the number of solves allowed at a time across the class.
 ENV_SLOTS = "UEEJAM_SOLVE_SLOTS"
-#: The notebook a class is served (in the repository, next to the package).
-NOTEBOOK = Path(__file__).resolve().parents[1] / "notebooks" / "explorer-app.ipynb"
+#: The notebook a class is served: package data of ueejam.classroom, so an installed wheel serves it too.
+NOTEBOOK = Path(__file__).resolve().parent / "explorer-app.ipynb"
 #: Addresses that only this machine can reach.
 LOOPBACK = ("127.0.0.1", "localhost", "::1")
 #: A kernel whose page is gone (its websocket closed) is shut down after this many idle
 #: seconds; a connected kernel is never culled, nor one handed to a page that has not
-#: connected yet (:mod:`ueejam.voila_kernels`). This is what frees the kernel of a closed
+#: connected yet (:mod:`ueejam.classroom.voila_kernels`). This is what frees the kernel of a closed
 #: tab: Voila's own "shut down on unload" request is refused by this Voila and
 #: jupyter_server (403, "'_xsrf' argument missing from POST").
 CULL_IDLE_S = 120
@@ -75,8 +75,9 @@ def _explorer_version() -> str:
 def _drawing_version() -> str:
     """A hash of what draws the explorer's figure: its source, the plotting module's, and matplotlib's version."""
     h = hashlib.sha256(f"matplotlib=={metadata.version('matplotlib')}".encode())
-    for name in ("explorer.py", "plotting.py"):
-        h.update((Path(__file__).parent / name).read_bytes())
+    here = Path(__file__).resolve().parent
+    for path in (here / "explorer.py", here.parent / "plotting.py"):
+        h.update(path.read_bytes())
     return h.hexdigest()[:16]
 
 
@@ -98,7 +99,7 @@ class ClassResults:
     A "cold" entry is the library's solve from scratch, the same for everyone. A "warm"
     entry is whatever the first student to reach the setting solved, warm-started from
     their previous setting, so it can differ slightly from the cold one (see
-    :class:`ueejam.widgets.Explorer`); it serves later warm requests of the setting.
+    :class:`ueejam.classroom.widgets.Explorer`); it serves later warm requests of the setting.
     """
 
     def __init__(self, directory: str | Path):
@@ -215,7 +216,7 @@ class Classroom:
 class SharedSolves:
     """One explorer's solves through its class: look up, else wait in turn, look again, solve, share.
 
-    :meth:`solve` is what :meth:`ueejam.widgets.Explorer.update` calls instead of solving
+    :meth:`solve` is what :meth:`ueejam.classroom.widgets.Explorer.update` calls instead of solving
     directly when the explorer belongs to a class.
     """
 
@@ -377,8 +378,8 @@ class ServerSettings:
             f"--MappingKernelManager.cull_idle_timeout={self.cull_idle_s:g}",
             f"--MappingKernelManager.cull_interval={self.cull_interval_s:g}",
             "--MappingKernelManager.cull_connected=False",
-            # a kernel handed to a page is not culled before the page connects (see ueejam.voila_kernels)
-            "--VoilaConfiguration.multi_kernel_manager_class=ueejam.voila_kernels.ClassKernelManager",
+            # a kernel handed to a page is not culled before the page connects (see ueejam.classroom.voila_kernels)
+            "--VoilaConfiguration.multi_kernel_manager_class=ueejam.classroom.voila_kernels.ClassKernelManager",
             "--VoilaConfiguration.show_tracebacks=False",
             # kernels talk over Unix sockets in Voila's private runtime directory: no TCP ports, which
             # a pool starting at once raced for ("Address already in use"), and none other users can reach
@@ -392,7 +393,7 @@ class ServerSettings:
         env = dict(os.environ if base is None else base)
         env.update({ENV_DIR: str(self.directory), ENV_SLOTS: str(self.slots), "UEEJAM_CACHE_DIR": str(self.directory)})
         env.update({name: "1" for name in _THREAD_VARS})
-        package_root = str(Path(__file__).resolve().parents[1])  # the kernels import this ueejam, as the server does
+        package_root = str(Path(__file__).resolve().parents[2])  # the kernels import this ueejam, as the server does
         env["PYTHONPATH"] = os.pathsep.join(p for p in (package_root, env.get("PYTHONPATH")) if p)
         return env
 
@@ -446,7 +447,7 @@ def serve(settings: ServerSettings) -> int:
 
 # --------------------------------------------------------------------------- command line
 def add_commands(sub, positive_int: Callable[[str], int]) -> None:
-    """Add ``classroom`` and ``bench-classroom`` to the CLI's subparsers."""
+    """Add ``classroom`` to the CLI's subparsers."""
     p = sub.add_parser("classroom", help="serve the explorer to a class (Voila, pre-started kernels, one shared cache)")
     p.add_argument("--port", type=positive_int, default=8866, help="TCP port (default 8866)")
     p.add_argument("--host", default="127.0.0.1", help="address to listen on (default 127.0.0.1: this machine only)")
@@ -470,28 +471,6 @@ def add_commands(sub, positive_int: Callable[[str], int]) -> None:
     )
     p.set_defaults(func=_cmd_classroom)
 
-    p = sub.add_parser("bench-classroom", help="load test: students in headless Chromium against a classroom server")
-    p.add_argument("--students", type=positive_int, default=30, help="simulated students (default 30)")
-    p.add_argument("--minutes", type=float, default=3.0, help="length of the run (default 3)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the arrivals and changes (default 0)")
-    p.add_argument("--invalid", type=int, default=0, help="students who first try an invalid T (default 0)")
-    p.add_argument("--slots", type=positive_int, default=None, help="solves at a time (default: one per CPU core)")
-    p.add_argument(
-        "--repeat",
-        type=positive_int,
-        default=1,
-        help="runs of the same class, one after the other (default 1): a shared machine's noise shows as their spread",
-    )
-    p.add_argument(
-        "--record",
-        nargs="?",
-        const="",
-        default=None,
-        metavar="PATH",
-        help="keep the run's figures in PATH (default: the package's data/classroom-bench.json, which the book shows)",
-    )
-    p.set_defaults(func=_cmd_bench_classroom)
-
 
 def _cmd_classroom(args) -> int:
     settings = ServerSettings(
@@ -503,47 +482,3 @@ def _cmd_classroom(args) -> int:
         directory=Path(args.dir) if args.dir else default_directory() / "classroom",
     )
     return serve(settings)
-
-
-def _cmd_bench_classroom(args) -> int:
-    from .classroom_bench import RECORDS, bench_classroom, record_of, save_record
-
-    outs = []
-    for run in range(args.repeat):
-        if args.repeat > 1:
-            print(f"\nrun {run + 1} of {args.repeat}")
-        try:
-            outs.append(
-                bench_classroom(
-                    students=args.students, minutes=args.minutes, seed=args.seed, invalid=args.invalid, slots=args.slots
-                )
-            )
-        except BaseException:
-            if outs:  # the runs before it are shown, never recorded: a record holds every run it was asked for
-                kept = "; nothing recorded" if args.record is not None else ""
-                print(f"\nrun {run + 1} of {args.repeat} failed{kept}. The runs before it (p95 of each run, s):")
-                _print_runs(record_of(outs, args.minutes, args.seed, args.invalid))
-            raise
-    record = record_of(outs, args.minutes, args.seed, args.invalid)
-    if args.repeat > 1:
-        print(f"\n{args.repeat} runs of {args.students} students (p95 of each run, s):")
-        _print_runs(record)
-    if args.record is not None:
-        path = Path(args.record) if args.record else RECORDS
-        save_record(record, path)
-        print(f"recorded in {path}")
-    return 1 if record["errors"] else 0
-
-
-def _print_runs(record: dict) -> None:
-    """Each run's p95s and the errors of a :func:`~ueejam.classroom_bench.record_of` record."""
-    for name, label in (
-        ("first", "time to first figure"),
-        ("first_page", "  by the page's clock"),
-        ("update", "change to updated figure"),
-        ("update_page", "  by the page's clock"),
-    ):
-        print(f"  {label:<26} " + ", ".join(f"{r[name]['p95']:.2f}" for r in record["runs"]))
-    print("  host gauge's loop (s)      " + ", ".join(f"{r['host_loop_s']:.2f}" for r in record["runs"]))
-    print("  steal                      " + ", ".join(f"{r['steal']:.1%}" for r in record["runs"]))
-    print(f"  errors                     {record['errors']}; the median run is run {record['median_run'] + 1}")

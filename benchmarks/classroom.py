@@ -1,7 +1,7 @@
 """A class under load: students in headless Chromium against the classroom server, measured.
 
-``python -m ueejam bench-classroom --students N --minutes M [--seed S]`` runs
-:func:`bench_classroom`. It starts the class's server (:mod:`ueejam.classroom`) on a
+``python -m benchmarks classroom --students N --minutes M [--seed S]`` runs
+:func:`bench_classroom`. It starts the class's server (:mod:`ueejam.classroom.server`) on a
 loopback port with a fresh shared directory and one pre-started kernel per student plus
 :data:`SPARE_KERNELS`, waits until every kernel has run the notebook (the lecturer
 starts the server before the class), then lets N students arrive within the first
@@ -34,7 +34,6 @@ stolen by the hypervisor during it (:func:`steal_share`).
 from __future__ import annotations
 
 import asyncio
-import json
 import math
 import os
 import random
@@ -54,7 +53,10 @@ from pathlib import Path
 import numpy as np
 import psutil
 
-from .classroom import ClassResults, ServerSettings, start_server, stop_server
+from ueejam.classroom.records import SPARE_KERNELS
+from ueejam.classroom.server import ClassResults, ServerSettings, start_server, stop_server
+
+from .host import GAUGE_LOOP, host_loop_s, steal_share
 
 #: Debian's package of the browser the load test and the browser tests drive: Chromium's
 #: headless build (the same Blink and V8 as ``chromium``, without the desktop browser's
@@ -91,8 +93,6 @@ GENERATOR_NICE = 10
 #: carries every page's network and IPC, the bottleneck of the updates, and one Chromium
 #: per student took the machine's memory (about 250 MB each, 30 at once), so a few share one.
 STUDENTS_PER_BROWSER = 5
-#: Kernels started beyond one per student (a reload takes a fresh kernel).
-SPARE_KERNELS = 2
 #: Students arrive within this many seconds of the start (or the first third of a shorter run).
 ARRIVAL_S = 60.0
 #: Seconds between a student's changes: uniform in this range.
@@ -274,29 +274,6 @@ class _Sampler(threading.Thread):
     def stop(self) -> None:
         self._halt.set()
         self.join(timeout=30)
-
-
-#: The host's speed gauge: a fixed pure-Python loop (``s += i * i`` this many times), timed
-#: in a function, before each run, while the machine is idle. The same shared 2-core machine
-#: has run such a loop nearly 5 times slower on one day than on another; a run's times are
-#: read against it.
-GAUGE_LOOP = 10_000_000
-
-
-def host_loop_s(n: int = GAUGE_LOOP) -> float:
-    """Seconds this process takes for ``n`` rounds of a fixed pure-Python loop (the host's speed gauge)."""
-    t0 = time.perf_counter()
-    s = 0
-    for i in range(n):
-        s += i * i
-    return time.perf_counter() - t0
-
-
-def steal_share(before, after) -> float:
-    """The share of all CPU time between two ``psutil.cpu_times()`` readings that the machine's
-    hypervisor gave to others (steal); 0 where the kernel reports no steal."""
-    total = sum(after) - sum(before)
-    return (getattr(after, "steal", 0.0) - getattr(before, "steal", 0.0)) / total if total > 0 else 0.0
 
 
 def _wait_kernels(pid: int, target: int, timeout: float) -> int:
@@ -607,7 +584,7 @@ def bench_classroom(
     slots : int, optional
         Solves at a time across the class (default: one per core).
     cull_idle_s : float
-        The server's :attr:`~ueejam.classroom.ServerSettings.cull_idle_s`; after the run
+        The server's :attr:`~ueejam.classroom.server.ServerSettings.cull_idle_s`; after the run
         the bench waits for the kernels of the closed pages to be shut down.
     log_path : path, optional
         Where to keep the server's log (default: a temporary file, printed on failure).
@@ -641,7 +618,7 @@ def bench_classroom(
     if not (CHROMIUM.is_file() and os.access(CHROMIUM, os.X_OK)):
         raise RuntimeError(CHROMIUM_MISSING)
     say = print if verbose else (lambda *a, **k: None)
-    from .solvequeue import default_slots
+    from ueejam.classroom.solvequeue import default_slots
 
     with tempfile.TemporaryDirectory(prefix="ueejam-class-") as scratch:
         scratch = Path(scratch)
@@ -803,8 +780,6 @@ def bench_classroom(
 
 
 # --------------------------------------------------------------------------- recorded measurements
-#: Where ``bench-classroom --record`` keeps its measurements for the book (one record per class size).
-RECORDS = Path(__file__).parent / "data" / "classroom-bench.json"
 #: The figures of a run kept in a record (the rest of :func:`bench_classroom`'s result is per student).
 _RECORDED = (
     "first",
@@ -888,46 +863,8 @@ def record_of(outs: dict | Sequence[dict], minutes: float, seed: int, invalid: i
         ),
         invalid=invalid,
         command=(
-            f"python -m ueejam bench-classroom --students {students} --minutes {minutes:g} "
+            f"python -m benchmarks classroom --students {students} --minutes {minutes:g} "
             f"--seed {seed} --invalid {invalid} --repeat {len(runs)}"
         ),
         date=datetime.now(UTC).isoformat(timespec="seconds"),
-    )
-
-
-def save_record(record: dict, path: str | Path = RECORDS) -> None:
-    """Add ``record`` to the records at ``path``, replacing the one of the same class size."""
-    path = Path(path)
-    records = [r for r in load_records(path) if r["students"] != record["students"]] if path.is_file() else []
-    records = sorted([*records, record], key=lambda r: r["students"])
-    path.write_text(json.dumps(records, indent=1) + "\n")
-
-
-def load_records(path: str | Path = RECORDS) -> list[dict]:
-    """The recorded runs at ``path``, smallest class first."""
-    return sorted(json.loads(Path(path).read_text()), key=lambda r: r["students"])
-
-
-def class_needs(record: dict, students: int, spare: int = SPARE_KERNELS) -> dict:
-    """What a class of ``students`` would need, scaled per student from one recorded run.
-
-    Memory is one kernel's resident size (the median kernel of the run) per student and
-    spare; the proportional size (shared pages counted once, as on one machine) gives the
-    lower figure. CPU is the run's server CPU-seconds per student-minute, as cores busy on
-    average; a re-solve wants one core for about a second at the time.
-
-    Returns
-    -------
-    dict
-        ``kernels``, ``memory_gb`` (resident), ``memory_pss_gb`` (proportional) and ``cores`` (average busy).
-    """
-    if isinstance(students, bool) or not isinstance(students, int) or students < 1:
-        raise ValueError(f"students must be an integer >= 1, got {students!r}")
-    kernels = students + spare
-    pss_per_kernel = record["pss_gb"] / (record["students"] + spare)
-    return dict(
-        kernels=kernels,
-        memory_gb=kernels * record["kernel_rss_mb"] / 1e3,
-        memory_pss_gb=kernels * pss_per_kernel,
-        cores=students * record["cpu_per_student"] / 60,
     )

@@ -15,17 +15,17 @@ from pathlib import Path
 
 import numpy as np
 
-from .algorithms import LABELS, TABLE_ORDER, Solution
-from .initial import FEASIBILITY_TOL
-from .model import SUMMARY_LABELS
-from .scenario import paper_case
-from .sweep import Task, run_tasks, write_csv
+from ..algorithms import LABELS, TABLE_ORDER, Solution
+from ..initial import FEASIBILITY_TOL
+from ..model import SUMMARY_LABELS
+from ..scenario import paper_case
+from ..sweeps import Task, run_tasks, write_csv
 
 #: Option values of :func:`ueejam.solve` for the Table I runs (keywords, ``solve(s, alg, **TABLE1_OPTIONS)``):
 #: every start ranked ("auto"), the straight line of the paper's reference (errata item 5) among them.
 TABLE1_OPTIONS = dict(start="auto")
 #: Algorithm 1 as printed: the nested loops from the straight-line start, at the scenario's slots
-#: only, with no guarantee (the straightforward strategy of ``python -m ueejam bench``).
+#: only, with no guarantee (the straightforward strategy of ``python -m benchmarks solver``).
 AS_PRINTED = dict(strategy="algorithm1", start="straight", guarantee=False)
 #: Largest relative differences from the paper that the reproduction accepts.
 TOLERANCES = {"sum_throughput_kbit": 0.10, "energy_j": 0.20, "average_speed_m_s": 0.15}

@@ -10,15 +10,16 @@ matplotlib.use("Agg")
 import pytest  # noqa: E402
 
 import ueejam  # noqa: E402
-from ueejam import plotting, slider  # noqa: E402
+from ueejam import plotting  # noqa: E402
 from ueejam.cache import ResultCache  # noqa: E402
+from ueejam.paper import static_explorer  # noqa: E402
 
 
 @pytest.fixture(scope="module")
 def points(tmp_path_factory):
     base = ueejam.Scenario(T=40.0, dt=1.0)
     cache = ResultCache(tmp_path_factory.mktemp("slider-cache"))
-    return slider.solve_jammer_grid(base, [(0.0, 0.0), (0.0, 600.0)], cache=cache, jobs=1)
+    return static_explorer.solve_jammer_grid(base, [(0.0, 0.0), (0.0, 600.0)], cache=cache, jobs=1)
 
 
 def test_each_grid_point_holds_the_solve_of_its_jammer(points, tmp_path):
@@ -33,14 +34,14 @@ def test_each_grid_point_holds_the_solve_of_its_jammer(points, tmp_path):
 
 def test_summary_says_what_the_result_means(points):
     p = points[0]
-    text = slider.summary(p)
+    text = static_explorer.summary(p)
     ratio = p.ee("max-ee") / p.ee("max-throughput")
     assert text == f"Max EE delivers {p.ee('max-ee'):.2f} kbit per joule, {ratio:.1f} times Max Throughput"
 
 
 def test_the_slider_has_one_frame_per_position_with_its_title(points):
     with plotting.style("book"):
-        anim = slider.jammer_slider(points)
+        anim = static_explorer.jammer_slider(points)
         html = plotting.animation_html(anim)
         assert plotting.check_text_size(anim._fig) >= plotting.MIN_TEXT_PX
     assert len(re.findall(r"data:image/png;base64,", html)) == 2
@@ -50,8 +51,8 @@ def test_the_slider_has_one_frame_per_position_with_its_title(points):
 def test_bad_grids_are_refused_before_solving():
     base = ueejam.Scenario(T=40.0, dt=1.0)
     with pytest.raises(ValueError, match="at least two jammer positions for a slider; got 1"):
-        slider.solve_jammer_grid(base, [(0.0, 0.0)])
+        static_explorer.solve_jammer_grid(base, [(0.0, 0.0)])
     with pytest.raises(ValueError, match="unknown algorithm 'fastest'"):
-        slider.solve_jammer_grid(base, [(0.0, 0.0), (1.0, 1.0)], algorithms=("fastest",))
+        static_explorer.solve_jammer_grid(base, [(0.0, 0.0), (1.0, 1.0)], algorithms=("fastest",))
     with pytest.raises(ValueError, match=r"0 \(x\) or 1 \(y\); got 2"):
-        slider.jammer_slider([], axis=2)
+        static_explorer.jammer_slider([], axis=2)

@@ -10,19 +10,19 @@ the current one marked) as a matplotlib animation, which
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib import animation
 
-from . import plotting
-from .algorithms import ALGORITHMS, LABELS, Solution
-from .cache import ResultCache
-from .scenario import Scenario
-from .subproblem import SolverError
-from .sweep import Task, run_tasks
+from .. import plotting
+from ..algorithms import ALGORITHMS, Solution
+from ..cache import ResultCache
+from ..scenario import Scenario
+from ..subproblem import SolverError
+from ..sweeps import Task, run_tasks
 
 
 @dataclass(frozen=True)
@@ -82,25 +82,9 @@ def solve_jammer_grid(
     return [GridPoint(p, s, {alg: next(it)[0] for alg in algorithms}) for p, s in zip(positions, scenarios)]
 
 
-def ee_sentence(ee: Mapping[str, float], best: str = "max-ee", other: str = "max-throughput") -> str:
-    """One sentence on what the EEs (physical kbit/J per algorithm) mean: ``best``'s, and how many times ``other``'s.
-
-    "Max EE delivers 3.49 kbit per joule, 3.7 times Max Throughput"; with only one of the
-    two, that one's EE; empty without either.
-    """
-    if best not in ee:
-        best, other = other, best
-    if best not in ee:
-        return ""
-    text = f"{LABELS[best]} delivers {ee[best]:.2f} kbit per joule"
-    if other in ee and ee[other] > 0:
-        text += f", {ee[best] / ee[other]:.1f} times {LABELS[other]}"
-    return text
-
-
 def summary(point: GridPoint) -> str:
-    """:func:`ee_sentence` for one grid point."""
-    return ee_sentence({alg: point.ee(alg) for alg in point.solutions})
+    """:func:`ueejam.plotting.ee_sentence` for one grid point."""
+    return plotting.ee_sentence({alg: point.ee(alg) for alg in point.solutions})
 
 
 def jammer_slider(points: Sequence[GridPoint], axis: int = 1, interval: int = 900) -> animation.FuncAnimation:

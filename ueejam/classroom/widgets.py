@@ -2,14 +2,14 @@
 their power, and watch the trajectories, the speed profiles and the metrics re-solve live.
 
 :class:`ExplorerApp` and :func:`explorer` put sliders, a jammer editor, check boxes and
-the slot length around an :class:`~ueejam.explorer.Explorer` (the plain-Python logic),
+the slot length around an :class:`~ueejam.classroom.explorer.Explorer` (the plain-Python logic),
 served by Voila or shown in JupyterLab. It re-solves in a
-:class:`~ueejam.worker.LatestWorker` and keeps the previous result on screen, with a
+:class:`~ueejam.classroom.worker.LatestWorker` and keeps the previous result on screen, with a
 "solving" status line, until the new one is ready; a scenario the library refuses shows
 the library's message instead.
 
 This is the only module that needs ipywidgets (``pip install ueejam[explorer]``). The
-names of :mod:`ueejam.explorer` and :mod:`ueejam.worker` are importable from here too.
+names of :mod:`ueejam.classroom.explorer` and :mod:`ueejam.classroom.worker` are importable from here too.
 """
 
 from __future__ import annotations
@@ -22,10 +22,10 @@ from typing import Any
 
 import ipywidgets as widgets
 
-from .algorithms import ALGORITHMS, LABELS
+from ..algorithms import ALGORITHMS, LABELS
+from ..plotting import PROJECTOR_PX
+from ..scenario import Scenario
 from .explorer import COLUMNS, DT_CHOICES, EE_LABEL, LIVE_DT, TABLE1_LABEL, Explorer, SolvePlan, SolveRecord, plan_solve
-from .plotting import PROJECTOR_PX
-from .scenario import Scenario
 from .worker import LatestWorker, Superseded
 
 __all__ = [
@@ -80,9 +80,9 @@ class _Outcome:
 
 
 class ExplorerApp:
-    """The explorer's widgets around an :class:`~ueejam.explorer.Explorer`, re-solving in a worker thread.
+    """The explorer's widgets around an :class:`~ueejam.classroom.explorer.Explorer`, re-solving in a worker thread.
 
-    The worker is a :class:`~ueejam.worker.LatestWorker`.
+    The worker is a :class:`~ueejam.classroom.worker.LatestWorker`.
 
     Every control change updates the Explorer and submits a request; the status line
     says "solving" at once, and the figure and the metrics of the previous result stay
@@ -102,9 +102,9 @@ class ExplorerApp:
     add_jammer_button, cold_button : ipywidgets.Button
     status, metrics : ipywidgets.HTML
         The status line (``data-state`` is "idle", "queued" (waiting for the class's solver,
-        ``ueejam.classroom``), "solving", "ready" or "error") and the metrics table.
+        ``ueejam.classroom.server``), "solving", "ready" or "error") and the metrics table.
     figure : ipywidgets.Image
-        The PNG of :meth:`~ueejam.explorer.Explorer.figure_png`, in ``figure_box`` (which has the class
+        The PNG of :meth:`~ueejam.classroom.explorer.Explorer.figure_png`, in ``figure_box`` (which has the class
         ``ueejam-stale`` while solving).
     worker : LatestWorker
     """
@@ -389,14 +389,14 @@ def explorer(base: Scenario | None = None, **params: Any) -> ExplorerApp:
     """Build the explorer app (see :class:`Explorer` for ``params``) and start its first solve.
 
     In a kernel started by ``python -m ueejam classroom`` the explorer joins the class
-    (``ueejam.classroom.Classroom.from_environment``): shared results, queued solves.
+    (``ueejam.classroom.server.Classroom.from_environment``): shared results, queued solves.
 
     Examples
     --------
     >>> app = explorer(T=200.0, dt=2.0)   # doctest: +SKIP
     >>> app                               # doctest: +SKIP  (displays the widgets)
     """
-    from .classroom import Classroom
+    from .server import Classroom
 
     classroom = Classroom.from_environment()
     return ExplorerApp(Explorer(base, shared=classroom.student() if classroom else None, **params))

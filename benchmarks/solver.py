@@ -1,6 +1,6 @@
-"""Benchmarks: ``python -m ueejam bench`` (Table I's 12 runs, our strategy against the
-straightforward one) and ``python -m ueejam bench-explorer`` (the classroom explorer's
-re-solve after small changes, :func:`bench_explorer`), and ``python -m ueejam bench-robust``
+"""Benchmarks: ``python -m benchmarks solver`` (Table I's 12 runs, our strategy against the
+straightforward one) and ``python -m benchmarks explorer`` (the classroom explorer's
+re-solve after small changes, :func:`bench_explorer`), and ``python -m benchmarks robust``
 (a robust solve against today's Max EE, :func:`run_bench_robust`).
 
 Ours: the default of :func:`ueejam.solve` (every start ranked, the loiter and hover
@@ -29,17 +29,17 @@ from typing import Any
 
 import cvxpy as cp
 
-from . import model
-from .algorithms import ALGORITHMS, solve_with
-from .explorer import LIVE_DT, Explorer
-from .initial import straight_line
-from .options import SolveOptions
-from .scenario import paper_case
-from .subproblem import ExpansionPoint, build
-from .sweep import computation
-from .table1 import AS_PRINTED, check_table1, run_table1, table1_rows, table1_tasks
+from ueejam import model
+from ueejam.algorithms import ALGORITHMS, solve_with
+from ueejam.classroom.explorer import LIVE_DT, Explorer
+from ueejam.initial import straight_line
+from ueejam.options import SolveOptions
+from ueejam.paper.table1 import AS_PRINTED, check_table1, run_table1, table1_rows, table1_tasks
+from ueejam.scenario import paper_case
+from ueejam.subproblem import ExpansionPoint, build
+from ueejam.sweeps import computation
 
-#: The options of the straightforward runs: Algorithm 1 as printed (:data:`ueejam.table1.AS_PRINTED`).
+#: The options of the straightforward runs: Algorithm 1 as printed (:data:`ueejam.paper.table1.AS_PRINTED`).
 STRAIGHTFORWARD = SolveOptions(**AS_PRINTED)
 
 
@@ -184,7 +184,7 @@ def bench_explorer(changes: int = 12, dt: float = LIVE_DT, T: float | None = Non
     Starts from the default explorer (cold first solve, timed apart), then makes
     ``changes`` small changes in turn: a jammer moved by 50 m, T by 10 s, P_m doubled or
     halved, a jammer added and removed, an algorithm hidden and shown again. Each
-    re-solve (:meth:`ueejam.explorer.Explorer.update`) and each figure render are timed.
+    re-solve (:meth:`ueejam.classroom.explorer.Explorer.update`) and each figure render are timed.
 
     Returns
     -------
@@ -269,7 +269,7 @@ def _explorer_changes(ex: Explorer) -> list[tuple[str, Callable[[], Any]]]:
 
 
 def run_bench_robust(case: int = 3, radius: float = 100.0) -> int:
-    """``python -m ueejam bench-robust``: a robust Max-EE solve against today's, side by side; returns 0.
+    """``python -m benchmarks robust``: a robust Max-EE solve against today's, side by side; returns 0.
 
     Both are full :func:`ueejam.solve` calls with the default options (benchmarks and the
     guarantee included, no result cache), after a short warm-up solve: today's Max EE on

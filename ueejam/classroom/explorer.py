@@ -4,14 +4,14 @@
 :meth:`Explorer.update` solves them synchronously, each algorithm as
 :func:`plan_solve` decides from the previous result; :meth:`Explorer.metrics` and
 :meth:`Explorer.draw` show the result. A test or a script drives it directly; the
-ipywidgets front end (:mod:`ueejam.widgets`) runs it in a :class:`~ueejam.worker.LatestWorker`.
+ipywidgets front end (:mod:`ueejam.classroom.widgets`) runs it in a :class:`~ueejam.classroom.worker.LatestWorker`.
 
 EE is shown in physical kbit per joule, dt * sum R / E, which does not depend on the slot
 length (errata item 1); Table I's sum R / E appears only under the label
 :data:`TABLE1_LABEL`. With a jammer radius > 0 (beyond the paper) the designs are robust,
 the map shades the disks, and the worst-case EE (``ueejam.evaluate_worst_case``) is shown
-beside the EE at the listed positions. ``python -m ueejam bench-explorer`` times the re-solves
-(:func:`ueejam.bench.bench_explorer`).
+beside the EE at the listed positions. ``python -m benchmarks explorer`` times the re-solves
+(:func:`benchmarks.solver.bench_explorer`).
 """
 
 from __future__ import annotations
@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
-from .algorithms import (
+from ..algorithms import (
     ALGORITHMS,
     BENCHMARKS,
     LABELS,
@@ -39,12 +39,11 @@ from .algorithms import (
     solve,
     with_scenario,
 )
-from .model import SUMMARY_LABELS, evaluate_worst_case
-from .options import SolveOptions
-from .plotting import plot_jammer_disks, plot_speeds, plot_trajectories, shared_legend, style
-from .scenario import Scenario
-from .slider import ee_sentence
-from .subproblem import SolverError
+from ..model import SUMMARY_LABELS, evaluate_worst_case
+from ..options import SolveOptions
+from ..plotting import ee_sentence, plot_jammer_disks, plot_speeds, plot_trajectories, shared_legend, style
+from ..scenario import Scenario
+from ..subproblem import SolverError
 from .worker import Superseded
 
 #: The explorer's default slot length in s, coarse enough to re-solve live.
@@ -185,7 +184,7 @@ class SolveRecord:
     solution : Solution
     plan : SolvePlan
     shared : bool
-        Loaded from the class's results (another student solved it; see ``ueejam.classroom``).
+        Loaded from the class's results (another student solved it; see ``ueejam.classroom.server``).
     """
 
     solution: Solution
@@ -248,7 +247,7 @@ class Explorer:
     algorithms : iterable of str
         Algorithms to show, from ``ueejam.ALGORITHMS``.
     shared : object, optional
-        The class this explorer belongs to (a ``ueejam.classroom.SharedSolves``): results
+        The class this explorer belongs to (a ``ueejam.classroom.server.SharedSolves``): results
         shared with the other students and solves queued with theirs (``SharedSolves.solve``); None (default) alone.
     """
 
@@ -342,7 +341,7 @@ class Explorer:
         ----------
         stop : callable, optional
             Polled between algorithms and after every SCA iteration; when it returns
-            True the update raises :class:`~ueejam.worker.Superseded` and changes nothing.
+            True the update raises :class:`~ueejam.classroom.worker.Superseded` and changes nothing.
         cold : bool
             Solve from scratch instead of warm-starting.
 

@@ -18,10 +18,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .algorithms import ALGORITHMS
-from .cache import ResultCache
-from .scenario import Scenario
-from .sweep import random_jammers, sweep
+from ..algorithms import ALGORITHMS
+from ..cache import ResultCache
+from ..scenario import Scenario
+from ..sweeps import random_jammers, sweep
 
 #: The order of the algorithms in the figure and its tables.
 FIGURE5_ALGORITHMS = ("max-ee", "max-ee-no-jamming", "max-throughput")

@@ -1,0 +1,167 @@
+"""``python -m benchmarks {solver,explorer,robust,channel,classroom}``: ueejam's benchmarks (from the repository root).
+
+- solver: Table I's 12 runs, our strategy against the straightforward one (:mod:`benchmarks.solver`)
+- explorer: the classroom explorer's re-solve after small changes
+- robust: a robust Max-EE solve (jammers within disks) against today's
+- channel: a LoS/NLoS Max-EE solve of a Table I case against the free-space one (:mod:`benchmarks.channel`)
+- classroom: a class of students in headless Chromium against a classroom server (:mod:`benchmarks.classroom`)
+
+Each prints the host gauge first (:mod:`benchmarks.host`).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from ueejam.cli import positive_int
+from ueejam.scenario import PAPER_CASES
+
+from .host import gauge_line
+
+
+def _solver(args) -> int:
+    from .solver import run_bench
+
+    return run_bench(jobs=args.jobs, large=not args.skip_large)
+
+
+def _explorer(args) -> int:
+    from .solver import bench_explorer
+
+    bench_explorer(changes=args.changes, dt=args.dt)
+    return 0
+
+
+def _robust(args) -> int:
+    from .solver import run_bench_robust
+
+    return run_bench_robust(case=args.case, radius=args.radius)
+
+
+def _channel(args) -> int:
+    from .channel import run_bench_channel
+
+    return run_bench_channel(case=args.case, channel=args.channel, every=args.all)
+
+
+def _classroom(args) -> int:
+    from ueejam.classroom.records import RECORDS, save_record
+
+    from .classroom import bench_classroom, record_of
+
+    outs = []
+    for run in range(args.repeat):
+        if args.repeat > 1:
+            print(f"\nrun {run + 1} of {args.repeat}")
+        try:
+            outs.append(
+                bench_classroom(
+                    students=args.students, minutes=args.minutes, seed=args.seed, invalid=args.invalid, slots=args.slots
+                )
+            )
+        except BaseException:
+            if outs:  # the runs before it are shown, never recorded: a record holds every run it was asked for
+                kept = "; nothing recorded" if args.record is not None else ""
+                print(f"\nrun {run + 1} of {args.repeat} failed{kept}. The runs before it (p95 of each run, s):")
+                _print_runs(record_of(outs, args.minutes, args.seed, args.invalid))
+            raise
+    record = record_of(outs, args.minutes, args.seed, args.invalid)
+    if args.repeat > 1:
+        print(f"\n{args.repeat} runs of {args.students} students (p95 of each run, s):")
+        _print_runs(record)
+    if args.record is not None:
+        path = Path(args.record) if args.record else RECORDS
+        save_record(record, path)
+        print(f"recorded in {path}")
+    return 1 if record["errors"] else 0
+
+
+def _print_runs(record: dict) -> None:
+    """Each run's p95s and the errors of a :func:`~benchmarks.classroom.record_of` record."""
+    for name, label in (
+        ("first", "time to first figure"),
+        ("first_page", "  by the page's clock"),
+        ("update", "change to updated figure"),
+        ("update_page", "  by the page's clock"),
+    ):
+        print(f"  {label:<26} " + ", ".join(f"{r[name]['p95']:.2f}" for r in record["runs"]))
+    print("  host gauge's loop (s)      " + ", ".join(f"{r['host_loop_s']:.2f}" for r in record["runs"]))
+    print("  steal                      " + ", ".join(f"{r['steal']:.1%}" for r in record["runs"]))
+    print(f"  errors                     {record['errors']}; the median run is run {record['median_run'] + 1}")
+
+
+def parser() -> argparse.ArgumentParser:
+    """The command line of ``python -m benchmarks``."""
+    from ueejam.classroom.explorer import DT_CHOICES, LIVE_DT
+
+    from .channel import DEFAULT_CHANNEL
+
+    top = argparse.ArgumentParser(
+        prog="python -m benchmarks", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    sub = top.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("solver", help="time Table I: our strategy against the straightforward one")
+    p.add_argument("--jobs", type=positive_int, default=None, help="parallel processes for ours (default: all cores)")
+    p.add_argument("--skip-large", action="store_true", help="skip the N = 400, M = 3 per-run figures")
+    p.set_defaults(func=_solver)
+
+    p = sub.add_parser("explorer", help="time the classroom explorer's re-solve after small changes")
+    p.add_argument("--changes", type=positive_int, default=12, help="number of small changes (default 12)")
+    p.add_argument(
+        "--dt",
+        type=float,
+        choices=[dt for _, dt in DT_CHOICES],
+        default=LIVE_DT,
+        help=f"slot length in s (default {LIVE_DT:g})",
+    )
+    p.set_defaults(func=_explorer)
+
+    p = sub.add_parser("robust", help="time a robust Max-EE solve (jammers in disks) against today's")
+    p.add_argument("--case", type=int, choices=tuple(PAPER_CASES), default=3, help="Table I case (default 3)")
+    p.add_argument("--radius", type=float, default=100.0, help="radius of every jammer's disk in m (default 100)")
+    p.set_defaults(func=_robust)
+
+    p = sub.add_parser("channel", help="time a LoS/NLoS Max-EE solve against the free-space one")
+    p.add_argument("--case", type=int, choices=tuple(PAPER_CASES), default=4, help="Table I case (default 4)")
+    p.add_argument("--channel", default=DEFAULT_CHANNEL, help=f"LoS/NLoS channel (default {DEFAULT_CHANNEL})")
+    p.add_argument("--all", action="store_true", help="also compare EEs in every case and environment")
+    p.set_defaults(func=_channel)
+
+    p = sub.add_parser("classroom", help="load test: students in headless Chromium against a classroom server")
+    p.add_argument("--students", type=positive_int, default=30, help="simulated students (default 30)")
+    p.add_argument("--minutes", type=float, default=3.0, help="length of the run (default 3)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the arrivals and changes (default 0)")
+    p.add_argument("--invalid", type=int, default=0, help="students who first try an invalid T (default 0)")
+    p.add_argument("--slots", type=positive_int, default=None, help="solves at a time (default: one per CPU core)")
+    p.add_argument(
+        "--repeat",
+        type=positive_int,
+        default=1,
+        help="runs of the same class, one after the other (default 1): a shared machine's noise shows as their spread",
+    )
+    p.add_argument(
+        "--record",
+        nargs="?",
+        const="",
+        default=None,
+        metavar="PATH",
+        help="keep the run's figures in PATH (default: benchmarks/results/classroom-bench.json, which the book shows)",
+    )
+    p.set_defaults(func=_classroom)
+    return top
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
+    print(gauge_line(), flush=True)
+    try:
+        return args.func(args)
+    except (ValueError, OSError, RuntimeError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,55 @@
+"""The classroom bench's recorded runs, as the book and a lecturer read them.
+
+``python -m benchmarks classroom --record`` (:mod:`benchmarks.classroom`, in the
+repository) keeps its measurements in :data:`RECORDS`; the book's explorer page reads them
+here, and :func:`class_needs` scales one of them to another class size.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+#: Where the classroom bench keeps its measurements for the book (one record per class size): in the
+#: repository's benchmarks/results/, beside the package (not in the wheel).
+RECORDS = Path(__file__).resolve().parents[2] / "benchmarks" / "results" / "classroom-bench.json"
+#: Kernels started beyond one per student (a reload takes a fresh kernel).
+SPARE_KERNELS = 2
+
+
+def save_record(record: dict, path: str | Path = RECORDS) -> None:
+    """Add ``record`` to the records at ``path``, replacing the one of the same class size."""
+    path = Path(path)
+    records = [r for r in load_records(path) if r["students"] != record["students"]] if path.is_file() else []
+    records = sorted([*records, record], key=lambda r: r["students"])
+    path.write_text(json.dumps(records, indent=1) + "\n")
+
+
+def load_records(path: str | Path = RECORDS) -> list[dict]:
+    """The recorded runs at ``path``, smallest class first."""
+    return sorted(json.loads(Path(path).read_text()), key=lambda r: r["students"])
+
+
+def class_needs(record: dict, students: int, spare: int = SPARE_KERNELS) -> dict:
+    """What a class of ``students`` would need, scaled per student from one recorded run.
+
+    Memory is one kernel's resident size (the median kernel of the run) per student and
+    spare; the proportional size (shared pages counted once, as on one machine) gives the
+    lower figure. CPU is the run's server CPU-seconds per student-minute, as cores busy on
+    average; a re-solve wants one core for about a second at the time.
+
+    Returns
+    -------
+    dict
+        ``kernels``, ``memory_gb`` (resident), ``memory_pss_gb`` (proportional) and ``cores`` (average busy).
+    """
+    if isinstance(students, bool) or not isinstance(students, int) or students < 1:
+        raise ValueError(f"students must be an integer >= 1, got {students!r}")
+    kernels = students + spare
+    pss_per_kernel = record["pss_gb"] / (record["students"] + spare)
+    return dict(
+        kernels=kernels,
+        memory_gb=kernels * record["kernel_rss_mb"] / 1e3,
+        memory_pss_gb=kernels * pss_per_kernel,
+        cores=students * record["cpu_per_student"] / 60,
+    )
