@@ -6,6 +6,29 @@ import pytest
 
 import ueejam
 
+#: The marks of the tests left to the full run: they run notebooks or build the book, drive a
+#: browser, serve a class or install the wheel, or reproduce the paper at full size.
+FULL_RUN_ONLY = ("notebook", "browser", "server", "slow")
+
+
+def pytest_addoption(parser):
+    parser.addoption(
+        "--fast",
+        action="store_true",
+        help=f"the fast tier: leave out the tests marked {', '.join(FULL_RUN_ONLY)} (the full run has them all)",
+    )
+
+
+def pytest_collection_modifyitems(config, items):
+    if not config.getoption("--fast"):
+        return
+    kept, left = [], []
+    for item in items:
+        (left if any(item.get_closest_marker(m) for m in FULL_RUN_ONLY) else kept).append(item)
+    if left:
+        config.hook.pytest_deselected(items=left)
+        items[:] = kept
+
 
 @pytest.fixture(scope="session")
 def small() -> ueejam.Scenario:

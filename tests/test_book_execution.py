@@ -17,6 +17,8 @@ import pytest
 from jupyter_cache import get_cache
 from notebook_support import ROOT
 
+pytestmark = pytest.mark.notebook  # it executes notebooks
+
 sys.path.insert(0, str(ROOT / "book" / "_ext"))
 from parallel_execution import _execute_stale, stale_notebooks  # noqa: E402
 

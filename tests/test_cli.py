@@ -19,6 +19,7 @@ def run(*args, cwd=None):
     return subprocess.run([sys.executable, "-m", "ueejam", *args], capture_output=True, text=True, cwd=cwd)
 
 
+@pytest.mark.slow  # Table I at dt = 0.5 s, 12 runs (the table1 notebook reads the same cache)
 def test_table1_reproduces_the_paper(tmp_path, shared_cache):
     out = tmp_path / "t1"
     res = run("table1", "--out", str(out), "--cache", shared_cache)
@@ -28,6 +29,12 @@ def test_table1_reproduces_the_paper(tmp_path, shared_cache):
     rows = list(csv.DictReader(open(out / "table1.csv")))
     assert len(rows) == 12 and {r["algorithm"] for r in rows} == set(ueejam.ALGORITHMS)
     data = json.loads((out / "table1.json").read_text())
+    versions = json.loads((out / "versions.json").read_text())  # what decides the digits, kept with them
+    from importlib.metadata import version
+
+    assert {k: versions[k] for k in ("numpy", "scipy", "cvxpy", "clarabel")} == {
+        k: version(k) for k in ("numpy", "scipy", "cvxpy", "clarabel")
+    }
     assert [(r["algorithm"], r["case"]) for r in data] == [(r["algorithm"], int(r["case"])) for r in rows]
     for r in data:
         for key, tol in TOLERANCES.items():

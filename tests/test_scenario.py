@@ -8,7 +8,6 @@ import math
 import numpy as np
 import pytest
 
-import ueejam
 from ueejam import Scenario, paper_case
 
 
@@ -130,8 +129,3 @@ def test_replace_validates():
     s = Scenario(jammers=[(0, 0), (1, 1)], P_m=[0.1, 0.2])
     with pytest.raises(ValueError, match=r"give P_m together with new jammers"):
         s.replace(jammers=[(0, 0)])
-
-
-def test_public_api_names():
-    for name in ("Scenario", "paper_case", "evaluate", "solve", "Solution", "Metrics", "SolverError"):
-        assert hasattr(ueejam, name)

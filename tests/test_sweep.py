@@ -48,6 +48,7 @@ def test_sweep_returns_a_tidy_table(local_rows):
         assert ee["max-ee"] >= max(ee["max-throughput"], ee["max-ee-no-jamming"])
 
 
+@pytest.mark.slow  # starts a local dask cluster
 def test_sweep_on_a_dask_cluster_matches_the_local_run(local_rows, tmp_path):
     distributed = pytest.importorskip("distributed")
     with (

@@ -5,23 +5,27 @@ UAV-Enabled Communication Under Malicious Jamming", IEEE Wireless Communications
 Letters 10(2), 2021.
 """
 
-from .algorithms import ALGORITHMS, BENCHMARKS, LABELS, Iteration, Solution, resample, solve
+from .algorithms import ALGORITHMS, BENCHMARKS, LABELS, Iteration, Solution, solve
+from .algorithms import resample as resample  # plumbing: importable, not in __all__
 from .cache import ResultCache
-from .initial import Trajectory, default_start, over_source, straight_line, track
+from .initial import Trajectory, default_start, hover, loiter, over_source, straight_line
+from .initial import track as track  # plumbing
 from .model import Metrics, evaluate, evaluate_worst_case
-from .options import NAMED_STARTS, STRATEGIES, SolveOptions
+from .options import NAMED_STARTS as NAMED_STARTS  # plumbing
+from .options import STRATEGIES, SolveOptions
 from .scenario import PAPER_CASES, Scenario, paper_case
 from .subproblem import SolverError
 from .sweeps import random_jammers, sweep
 
 __version__ = "0.1.0"
 
-#: The public API, listed once (the book's API reference documents these names).
+#: The public API, listed once (the book's API reference documents these names): the scenario, the
+#: solver and its options, the results, and every named start. Plumbing that notebooks and the
+#: explorer also reach for (``track``, ``resample``, ``NAMED_STARTS``) is importable but not listed.
 __all__ = [
     "ALGORITHMS",
     "BENCHMARKS",
     "LABELS",
-    "NAMED_STARTS",
     "PAPER_CASES",
     "STRATEGIES",
     "Iteration",
@@ -34,13 +38,13 @@ __all__ = [
     "Trajectory",
     "default_start",
     "evaluate",
+    "evaluate_worst_case",
+    "hover",
+    "loiter",
     "over_source",
     "paper_case",
     "random_jammers",
-    "resample",
     "solve",
     "straight_line",
     "sweep",
-    "track",
-    "evaluate_worst_case",
 ]

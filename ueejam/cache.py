@@ -76,13 +76,21 @@ def source_hash(package: Path | None = None) -> str:
     return h.hexdigest()
 
 
+def solver_versions() -> dict[str, str]:
+    """The installed versions of :data:`SOLVER_LIBRARIES` (cvxpy, Clarabel, numpy, scipy) and Python."""
+    import platform
+
+    return {**{dist: metadata.version(dist) for dist in SOLVER_LIBRARIES}, "python": platform.python_version()}
+
+
 def code_version() -> str:
     """:func:`source_hash` with the versions of cvxpy, Clarabel, numpy and scipy (16 hex digits)."""
     global _CODE_VERSION
     if _CODE_VERSION is None:
         h = hashlib.sha256(source_hash().encode())
-        for dist in SOLVER_LIBRARIES:
-            h.update(f"{dist}=={metadata.version(dist)}".encode())
+        for dist, version in solver_versions().items():
+            if dist in SOLVER_LIBRARIES:
+                h.update(f"{dist}=={version}".encode())
         _CODE_VERSION = h.hexdigest()[:16]
     return _CODE_VERSION
 

@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .initial import Trajectory, hover, loiter, over_source, straight_line
+from .subproblem import SOLVER_OPTIONS
 
 #: Named starting points, each name with the function that builds the start for a scenario.
 NAMED_STARTS: Mapping[str, Callable] = {
@@ -151,7 +152,8 @@ class SolveOptions:
         higher EE than the SCA results, SCA runs from it too; no SCA step lowers the EE of
         its start, which stays a candidate.
     solver_options : dict
-        Extra Clarabel settings.
+        Extra Clarabel settings, over ueejam's own ({clarabel}, from
+        :data:`ueejam.subproblem.SOLVER_OPTIONS`, which says why) and Clarabel's defaults.
     bound_height : bool
         Keep H^2 in the jammer-distance bound (22) (default); False uses the bound as
         printed in the paper (errata item 2).
@@ -198,6 +200,11 @@ class SolveOptions:
     def clarabel(self) -> dict[str, Any]:
         """``solver_options`` as the dict of keyword arguments for the solver."""
         return dict(self.solver_options)
+
+
+SolveOptions.__doc__ = SolveOptions.__doc__.replace(
+    "{clarabel}", ", ".join(f"``{k}={v:g}``" for k, v in SOLVER_OPTIONS.items())
+)
 
 
 def option_names() -> tuple[str, ...]:

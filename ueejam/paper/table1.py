@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from ..algorithms import LABELS, TABLE_ORDER, Solution
+from ..cache import solver_versions
 from ..initial import FEASIBILITY_TOL
 from ..model import SUMMARY_LABELS
 from ..scenario import paper_case
@@ -210,12 +211,17 @@ def table1_html(rows: list[dict]) -> str:
 
 
 def write_table1(out: str | Path, rows: list[dict], solutions: dict[tuple[str, int], Solution]) -> list[Path]:
-    """Write ``table1.csv``, ``table1.json`` and ``trajectories/<algorithm>-case<k>.npz`` (q, v, a)."""
+    """Write ``table1.csv``, ``table1.json``, ``versions.json`` and ``trajectories/<algorithm>-case<k>.npz`` (q, v, a).
+
+    ``versions.json`` holds the versions of the libraries that decide the digits
+    (:func:`ueejam.cache.solver_versions`: numpy, scipy, cvxpy, Clarabel and Python).
+    """
     out = Path(out)
     (out / "trajectories").mkdir(parents=True, exist_ok=True)
-    written = [out / "table1.csv", out / "table1.json"]
+    written = [out / "table1.csv", out / "table1.json", out / "versions.json"]
     write_csv(rows, written[0])
     written[1].write_text(json.dumps(rows, indent=2, default=float))
+    written[2].write_text(json.dumps(solver_versions(), indent=2) + "\n")
     for (alg, k), sol in solutions.items():
         path = out / "trajectories" / f"{alg}-case{k}.npz"
         np.savez(path, q=sol.q, v=sol.v, a=sol.a)
