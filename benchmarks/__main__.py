@@ -15,6 +15,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from ueejam.channel import CHANNELS, FREE_SPACE
 from ueejam.cli import positive_int
 from ueejam.scenario import PAPER_CASES
 
@@ -125,7 +126,8 @@ def parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("channel", help="time a LoS/NLoS Max-EE solve against the free-space one")
     p.add_argument("--case", type=int, choices=tuple(PAPER_CASES), default=4, help="Table I case (default 4)")
-    p.add_argument("--channel", default=DEFAULT_CHANNEL, help=f"LoS/NLoS channel (default {DEFAULT_CHANNEL})")
+    los = [c for c in CHANNELS if c != FREE_SPACE]
+    p.add_argument("--channel", choices=los, default=DEFAULT_CHANNEL, help=f"LoS/NLoS (default {DEFAULT_CHANNEL})")
     p.add_argument("--all", action="store_true", help="also compare EEs in every case and environment")
     p.set_defaults(func=_channel)
 

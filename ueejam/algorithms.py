@@ -50,14 +50,16 @@ TABLE_ORDER = (*BENCHMARKS, "max-ee")
 LABELS = {"max-ee": "Max EE", "max-throughput": "Max Throughput", "max-ee-no-jamming": "Max EE without jamming"}
 
 
-def design_scenario(scenario: Scenario, algorithm: str, robust: bool = True) -> Scenario:
-    """The scenario an algorithm designs for: without the jammers for "max-ee-no-jamming".
+def design_scenario(scenario: Scenario, algorithm: str, options: SolveOptions | None = None) -> Scenario:
+    """The scenario an algorithm designs for with ``options`` (default ``SolveOptions()``).
 
-    With ``robust`` False the jammers' radii are dropped: the design trusts the listed
-    positions (the paper's design); otherwise a radius > 0 designs for the worst case.
+    Without the jammers for "max-ee-no-jamming". With ``options.robust`` False the
+    jammers' radii are dropped: the design trusts the listed positions (the paper's
+    design); otherwise a radius > 0 designs for the worst case.
     """
     if algorithm == "max-ee-no-jamming":
         return scenario.without_jammers()
+    robust = (options if options is not None else SolveOptions()).robust
     return scenario if robust else scenario.replace(jammer_radius=0.0)
 
 
@@ -404,7 +406,7 @@ def _check(scenario: Scenario, algorithm: str, options: SolveOptions, benchmarks
     """Refuse what cannot be solved, before anything is (the options checked themselves when made)."""
     if algorithm not in ALGORITHMS:
         raise ValueError(f"unknown algorithm {algorithm!r}; choose one of {', '.join(ALGORITHMS)}")
-    design = design_scenario(scenario, algorithm, options.robust)
+    design = design_scenario(scenario, algorithm, options)
     if _kind(algorithm) == "ee" and (least := model.energy_lower_bound(design)) <= 0:
         raise ValueError(
             f"mass = {scenario.mass:g} kg with free boundary velocities lets Delta_K cancel the propulsion "
@@ -447,11 +449,11 @@ def effective_options(scenario: Scenario, algorithm: str, options: SolveOptions)
     changes: dict[str, Any] = {}
     if algorithm != "max-ee":
         changes["guarantee"] = False
-    if not np.any(design_scenario(scenario, algorithm, options.robust).jammer_radii > 0):
+    if not np.any(design_scenario(scenario, algorithm, options).jammer_radii > 0):
         changes["robust"] = False  # no disk to be robust against: the paper's design
     if (
         options.strategy == "coarse-to-fine"
-        and plan_stages(design_scenario(scenario, algorithm), _kind(algorithm), options) is None
+        and plan_stages(design_scenario(scenario, algorithm, options), _kind(algorithm), options) is None
     ):
         changes["strategy"] = "merged"
     if changes.get("strategy", options.strategy) != "coarse-to-fine":
@@ -470,7 +472,7 @@ def benchmark_options(options: SolveOptions) -> SolveOptions:
 
 def _plan(scenario: Scenario, algorithm: str, options: SolveOptions, callback, builder: Builder) -> _Problem:
     """The problem of one solve, with its stages planned (:func:`plan_stages`)."""
-    design, kind = design_scenario(scenario, algorithm, options.robust), _kind(algorithm)
+    design, kind = design_scenario(scenario, algorithm, options), _kind(algorithm)
     return _Problem(
         scenario,
         algorithm,

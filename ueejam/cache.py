@@ -197,7 +197,7 @@ class ResultCache:
     def _key(scenario: Scenario, algorithm: str, options: SolveOptions) -> tuple:
         if algorithm not in ALGORITHMS:
             raise ValueError(f"unknown algorithm {algorithm!r}; choose one of {', '.join(ALGORITHMS)}")
-        design = design_scenario(scenario, algorithm, options.robust)
+        design = design_scenario(scenario, algorithm, options)
         return design.to_dict(), algorithm, effective_options(scenario, algorithm, options), code_version()
 
     def is_cached(

@@ -74,8 +74,7 @@ def computation(task: Task, options: SolveOptions | None = None) -> tuple[Scenar
     Max EE without jamming depends only on the scenario without jammers, and a design
     with ``robust=False`` does not depend on the jammers' radii.
     """
-    robust = (options if options is not None else SolveOptions()).robust
-    return design_scenario(task.scenario, task.algorithm, robust), task.algorithm
+    return design_scenario(task.scenario, task.algorithm, options), task.algorithm
 
 
 def run_tasks(

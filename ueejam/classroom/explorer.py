@@ -161,9 +161,9 @@ def plan_solve(
         how = "cold"
     elif previous.scenario == scenario and (previous_guaranteed or not guaranteed):
         how = "unchanged"
-    elif previous.scenario != scenario and design_scenario(
-        previous.scenario, algorithm, OPTIONS.robust
-    ) == design_scenario(scenario, algorithm, OPTIONS.robust):
+    elif previous.scenario != scenario and design_scenario(previous.scenario, algorithm, OPTIONS) == design_scenario(
+        scenario, algorithm, OPTIONS
+    ):
         how = "re-evaluated"
     elif (
         previous.scenario.replace(jammers=scenario.jammers, P_m=scenario.P_m, jammer_radius=scenario.jammer_radius)
@@ -227,9 +227,8 @@ class Explorer:
     solves on every change.
 
     A warm start follows the previous local optimum, so after a change its result can
-    differ from a cold solve of the same scenario, either way (measured at dt = 2 s from
-    T = 200 s: +0.5% after T + 10 s, +1.9% after T - 10 s, -11% after halving T);
-    ``update(cold=True)`` solves from scratch.
+    differ from a cold solve of the same scenario, either way; ``update(cold=True)``
+    solves from scratch.
 
     Parameters
     ----------
