@@ -7,11 +7,13 @@ parts:
       - file: notebooks/system-model
   - caption: The method, step by step
     chapters:
+      - file: notebooks/toy-methods
       - file: notebooks/roadmap
       - file: notebooks/slack-variables
       - file: notebooks/taylor-bounds
       - file: notebooks/dinkelbach
       - file: notebooks/algorithm1
+      - file: notebooks/beyond-algorithm1
   - caption: Reproduction
     chapters:
       - file: notebooks/figure1

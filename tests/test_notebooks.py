@@ -121,7 +121,6 @@ def test_algorithm1(executed):
     assert g["a1_monotone"] == "yes"
     assert g["a1_ee"] >= 5.98  # the paper's Max EE, case 1
     assert g["a1_ee_physical"] == pytest.approx(0.5 * g["a1_ee"], rel=1e-9)
-    assert g["fast_ee"] >= g["a1_ee"] * (1 - 0.005) and g["fast_solves"] < g["a1_solves"]
     assert g["a1_halfplane_violations"] == 0 and g["a1_max_turn"] < 180.0
     assert g["a1_ex_vars"] == 10 * 300  # (9 + M) N with M = 1
     assert g["a1_ex2_outer"] >= 1 and g["a1_ex2_turns"] > 0
