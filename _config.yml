@@ -51,6 +51,7 @@ sphinx:
     offline_mathjax: book/_ext  # MathJax from the book itself, not a CDN
     page_assets: book/_ext  # each script once (a clean console), the book's stylesheet book/_static/ueejam.css
     parallel_execution: book/_ext  # the stale notebooks run side by side (jupyter-cache's executor), then myst-nb reads them
+    student_edition: book/_ext  # UEEJAM_STUDENT_EDITION=1: the book without solutions (README, "Student edition")
   extra_extensions:
     - sphinx.ext.autodoc  # the API reference, from the numpy-style docstrings
     - sphinx.ext.napoleon
@@ -66,6 +67,9 @@ sphinx:
     napoleon_use_ivar: true  # a class's Attributes section as fields, not a second description of each
     nitpick_ignore_regex:  # types named in docstrings outside ueejam (numpy, cvxpy, "optional", ...)
       - [py:class, "(?!ueejam\\.).*"]
+    # Markdown outputs (booktools.Shown's PDF form of each HTML table, which LaTeX takes) parsed as MyST:
+    # pipe tables and table directives, which CommonMark (myst-nb's default here) does not have
+    nb_render_markdown_format: myst
     nb_ipywidgets_js: {}  # the static book shows figures, not live widgets: load no widget JS
     nb_execution_raise_on_error: true
     nb_execution_show_tb: true

@@ -6,6 +6,11 @@ glues a whole dict of them in one call, so the names read as the prose uses them
     from ueejam.booktools import glue_all, show_table
     glue_all({"ee": sol.metrics.energy_efficiency, "solves": sol.solves}, prefix="a1_")
 
+A table or a computed sentence is displayed as :class:`Shown`: HTML for the web pages and
+Markdown for the PDF (myst-nb's LaTeX builder takes no ``text/html``; it would print the
+placeholder ``<IPython.core.display.HTML object>``), the Markdown made from the same HTML
+(:func:`html_to_markdown`), so the two cannot differ.
+
 ``myst_nb`` (and IPython) are imported only when a function needs them, so ``import
 ueejam`` does not require the book's dependencies.
 """
@@ -13,7 +18,9 @@ ueejam`` does not require the book's dependencies.
 from __future__ import annotations
 
 import html
+import re
 from collections.abc import Mapping, Sequence
+from html.parser import HTMLParser
 
 import numpy as np
 
@@ -68,7 +75,178 @@ def html_table(rows: Sequence[Mapping], columns: Sequence[tuple[str, str, str]],
 
 
 def show_table(rows: Sequence[Mapping], columns: Sequence[tuple[str, str, str]], caption: str = "") -> None:
-    """Display :func:`html_table` in the notebook (and so in the book)."""
-    from IPython.display import HTML, display
+    """Display :func:`html_table` in the notebook (and so in the book, web page and PDF)."""
+    show_html(html_table(rows, columns, caption))
 
-    display(HTML(html_table(rows, columns, caption)))
+
+def show_html(markup: str) -> None:
+    """Display HTML (a table or a sentence) as :class:`Shown`, so the PDF shows it too."""
+    from IPython.display import display
+
+    display(Shown(markup))
+
+
+class _TableParser(HTMLParser):
+    """The cells of the HTML tables in a fragment, and the text outside them, in order."""
+
+    def __init__(self) -> None:
+        super().__init__(convert_charrefs=True)
+        self.parts: list = []  # str (text) or dict (a table: caption, head and body rows of cells)
+        self.table: dict | None = None
+        self.row: list | None = None
+        self.cell: dict | None = None
+        self.caption: list | None = None
+        self.skip = 0  # inside <style> or <script>
+
+    def _text(self, text: str) -> None:
+        if self.skip:
+            return
+        if self.cell is not None:
+            self.cell["text"] += text
+        elif self.caption is not None:
+            self.caption.append(text)
+        elif self.table is None:
+            self.parts.append(text)
+
+    def handle_starttag(self, tag, attrs):
+        attrs = dict(attrs)
+        if tag in ("style", "script"):
+            self.skip += 1
+        elif tag == "table":
+            self.table = {"caption": "", "head": [], "body": []}
+        elif tag == "caption":
+            self.caption = []
+        elif tag == "tr" and self.table is not None:
+            self.row = []
+        elif tag in ("td", "th") and self.row is not None:
+            span = {k: int(attrs.get(k) or 1) for k in ("colspan", "rowspan")}
+            self.cell = {"text": "", "head": tag == "th", **span}
+        elif tag == "br":
+            self._text(" ")
+        elif tag in ("b", "strong"):
+            self._text("**")
+        elif tag in ("i", "em"):
+            self._text("*")
+        elif tag == "code":
+            self._text("`")
+
+    def handle_endtag(self, tag):
+        if tag in ("style", "script"):
+            self.skip -= 1
+        elif tag in ("b", "strong"):
+            self._text("**")
+        elif tag in ("i", "em"):
+            self._text("*")
+        elif tag == "code":
+            self._text("`")
+        elif tag in ("td", "th") and self.cell is not None:
+            self.row.append(self.cell)
+            self.cell = None
+        elif tag == "tr" and self.row is not None:
+            is_head = all(c["head"] for c in self.row) and not self.table["body"]
+            self.table["head" if is_head else "body"].append(self.row)
+            self.row = None
+        elif tag == "caption" and self.caption is not None:
+            self.table["caption"] = "".join(self.caption).strip()
+            self.caption = None
+        elif tag == "table" and self.table is not None:
+            self.parts.append(self.table)
+            self.table = None
+        elif tag in ("p", "div", "li"):
+            self._text("\n\n")
+
+    def handle_data(self, data):
+        self._text(data)
+
+
+def _grid(rows: list[list[dict]]) -> list[list[str]]:
+    """Rows of cells with colspan/rowspan, as a full grid of texts (a spanned cell repeated, marked None)."""
+    grid: list[list] = []
+    for i, row in enumerate(rows):
+        while len(grid) <= i:
+            grid.append([])
+        j = 0
+        for cell in row:
+            while j < len(grid[i]) and grid[i][j] is not None:
+                j += 1
+            for di in range(cell["rowspan"]):
+                while len(grid) <= i + di:
+                    grid.append([])
+                for dj in range(cell["colspan"]):
+                    line = grid[i + di]
+                    while len(line) <= j + dj:
+                        line.append(None)
+                    first = di == 0 and dj == 0
+                    line[j + dj] = " ".join(cell["text"].split()) if first or di == 0 else ""
+            j += cell["colspan"]
+    return [[c or "" for c in line] for line in grid]
+
+
+def _markdown_table(table: dict) -> str:
+    """One parsed table as a MyST table (a pipe table, in a ``table`` directive when it has a caption)."""
+    head, body = _grid(table["head"]), _grid(table["body"])
+    width = max((len(r) for r in head + body), default=0)
+    if head:  # several heading rows (colspan/rowspan) become one: the texts of each column, top to bottom
+        titles = []
+        for j in range(width):
+            words = []
+            for r in head:
+                t = r[j] if j < len(r) else ""
+                if t and t not in words:
+                    words.append(t)
+            titles.append(" ".join(words))
+    else:
+        titles, body = (body[0] + [""] * width)[:width], body[1:]
+
+    def line(cells):
+        cells = (list(cells) + [""] * width)[:width]
+        return "| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |"
+
+    lines = [line(titles), "|" + "|".join(["---"] * width) + "|", *(line(r) for r in body)]
+    text = "\n".join(lines)
+    if table["caption"]:
+        text = f"```{{table}} {table['caption']}\n{text}\n```"
+    return text
+
+
+def html_to_markdown(markup: str) -> str:
+    """The Markdown (MyST) form of an HTML fragment: its tables as pipe tables, its text as text.
+
+    Handles what the book's HTML outputs use: tables with a caption and ``colspan`` or
+    ``rowspan`` headings (merged into one heading row), ``<b>``, ``<i>``, ``<code>``,
+    ``<br>``, paragraphs; ``<style>`` and ``<script>`` are dropped.
+    """
+    parser = _TableParser()
+    parser.feed(markup)
+    parser.close()
+    out = []
+    for part in parser.parts:
+        out.append(f"\n\n{_markdown_table(part)}\n\n" if isinstance(part, dict) else part)
+    text = re.sub(r"[ \t]+\n", "\n", "".join(out))
+    return re.sub(r"\n{3,}", "\n\n", text).strip()
+
+
+class Shown:
+    """An HTML output that every builder can show: ``_repr_html_`` for the web pages and
+    ``_repr_markdown_`` (its :func:`html_to_markdown`) for the PDF, which skips HTML.
+
+    Parameters
+    ----------
+    markup : str
+        The HTML.
+    markdown : str, optional
+        The Markdown form, if :func:`html_to_markdown` is not the one wanted.
+    """
+
+    def __init__(self, markup: str, markdown: str | None = None) -> None:
+        self.markup = markup
+        self.markdown = html_to_markdown(markup) if markdown is None else markdown
+
+    def _repr_html_(self) -> str:
+        return self.markup
+
+    def _repr_markdown_(self) -> str:
+        return self.markdown
+
+    def __repr__(self) -> str:
+        return self.markdown

@@ -210,3 +210,52 @@ def solve_options(options: SolveOptions | None = None, **changes: Any) -> SolveO
     if options is not None and not isinstance(options, SolveOptions):
         raise ValueError(f"options must be a SolveOptions, got {type(options).__name__}")
     return (options or SolveOptions()).replace(**changes)
+
+
+def _start_words(start: Any) -> str:
+    """A named start, a trajectory or a solution, in words."""
+    if isinstance(start, str):
+        return f'"{start}"'
+    label = getattr(start, "label", None) or getattr(start, "algorithm", None)
+    return f"the given trajectory ({label})" if label else "the given trajectory"
+
+
+def describe_start(options: SolveOptions | None = None, objective: str = "ee") -> str:
+    """The start that ``options`` (default ``SolveOptions()``) give SCA, as a sentence for the book.
+
+    Generated from the options and from :data:`AUTO_STARTS`, :data:`AUTO_RANK_ITERATIONS`
+    and ``coarse_dt``, so a page that glues it cannot contradict what ``solve`` does.
+    ``objective`` is "ee" (Max EE, Max EE without jamming) or "throughput" (Max Throughput).
+
+    Examples
+    --------
+    >>> describe_start(SolveOptions(start="straight"))
+    'start="straight": SCA runs from "straight" alone'
+    """
+    if objective not in AUTO_STARTS:
+        raise ValueError(f"objective must be one of {', '.join(AUTO_STARTS)}, got {objective!r}")
+    options = options or SolveOptions()
+    start = options.start
+    if start == "auto":
+        names = AUTO_STARTS[objective]
+        listed = ", ".join(f'"{n}"' for n in names[:-1]) + f' and "{names[-1]}"'
+        k = min(AUTO_RANK_ITERATIONS[objective], options.max_outer)
+        measure = "EE" if objective == "ee" else "sum throughput"
+        stage = (
+            f"on {options.coarse_dt:g} s slots (coarse-to-fine's first stage, where it applies)"
+            if options.strategy == "coarse-to-fine"
+            else "on the scenario's slots"
+        )
+        if k:
+            ranked = f"each take {k} SCA iteration{'s' if k > 1 else ''} {stage}, are ranked by their {measure}"
+        else:
+            ranked = f"are ranked by their own {measure} {stage}, before any SCA iteration"
+        return (
+            f'start="auto": the {len(names)} named starts {listed} (each where it exists) {ranked}, '
+            "and only the best goes on to convergence"
+        )
+    if isinstance(start, tuple):
+        return f"SCA runs from each of {', '.join(_start_words(s) for s in start)}, and the best result is kept"
+    if isinstance(start, str):
+        return f'start="{start}": SCA runs from "{start}" alone'
+    return f"SCA runs from {_start_words(start)} alone"
