@@ -242,7 +242,7 @@ def describe_start(options: SolveOptions | None = None, objective: str = "ee") -
         k = min(AUTO_RANK_ITERATIONS[objective], options.max_outer)
         measure = "EE" if objective == "ee" else "sum throughput"
         stage = (
-            f"on {options.coarse_dt:g} s slots (coarse-to-fine's first stage, where it applies)"
+            f"on {options.coarse_dt:g} s slots (the first stage of coarse-to-fine, where it applies)"
             if options.strategy == "coarse-to-fine"
             else "on the scenario's slots"
         )
