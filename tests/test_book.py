@@ -293,8 +293,14 @@ def _pdf_pages(pdf: Path) -> int:
     return int(re.search(r"^Pages:\s+(\d+)", info, re.M).group(1))
 
 
-def test_pdf_of_the_book(book_source):
-    missing = [tool for tool in ("latexmk", "xelatex", "pdfinfo") if not shutil.which(tool)]
+def _pdf_text(pdf: Path) -> str:
+    """The PDF's text (poppler's pdftotext), whitespace collapsed."""
+    text = subprocess.run(["pdftotext", "-layout", str(pdf), "-"], capture_output=True, text=True, check=True).stdout
+    return " ".join(text.split())
+
+
+def test_pdf_of_the_book(book_source, executed):
+    missing = [tool for tool in ("latexmk", "xelatex", "pdfinfo", "pdftotext") if not shutil.which(tool)]
     if missing:
         reason = f"{', '.join(missing)} missing (.ci/run installs the Debian TeX packages)"
         if os.environ.get("UEEJAM_REQUIRE_LATEX") == "1":
@@ -311,3 +317,18 @@ def test_pdf_of_the_book(book_source):
     shutil.copy(pdfs[0], ARTIFACTS / "ueejam.pdf")
     print(f"\nthe book's PDF: {pages} pages, {pdfs[0].stat().st_size / 1e6:.1f} MB")
     assert 40 <= pages <= 400, pages
+    # every output has a form LaTeX renders (booktools.Shown): no "<IPython.core.display.HTML object>"
+    text = _pdf_text(pdfs[0])
+    placeholders = re.findall(r"<?IPython\.core\.display\.\w+ object>?", text)
+    assert not placeholders, f"{len(placeholders)} outputs printed as placeholders: {placeholders[:3]}"
+    # Table I as the book computed it: each of our numbers, and the paper's beside them
+    _, workdir = executed("table1")
+    rows = json.loads((workdir / "table1-out" / "table1.json").read_text())
+    missing_numbers = [
+        (r["algorithm"], r["case"], key, f"{r[f'ours_{key}']:{fmt}}")
+        for r in rows
+        for key, fmt in (("energy_efficiency_kbit_per_j", ".2f"), ("energy_j", ".0f"), ("sum_throughput_kbit", ".0f"))
+        if f"{r[f'ours_{key}']:{fmt}}" not in text
+    ]
+    assert not missing_numbers, f"Table I's numbers missing from the PDF: {missing_numbers[:5]}"
+    assert "175528" in text and "6.34" in text  # the paper's, beside ours

@@ -1,0 +1,58 @@
+"""The book's helpers: HTML outputs with a Markdown form for the PDF, and the start in words."""
+
+from __future__ import annotations
+
+import pytest
+
+from ueejam.booktools import Shown, html_table, html_to_markdown
+from ueejam.options import AUTO_RANK_ITERATIONS, AUTO_STARTS, SolveOptions, describe_start
+
+
+def test_html_table_becomes_a_captioned_pipe_table():
+    markup = html_table(
+        [{"a": 1.234, "b": "x"}, {"a": float("nan"), "b": "y|z"}],
+        [("a", "A (m)", ".2f"), ("b", "B", "")],
+        caption="two rows",
+    )
+    assert html_to_markdown(markup).splitlines() == [
+        "```{table} two rows",
+        "| A (m) | B |",
+        "|---|---|",
+        "| 1.23 | x |",
+        "| – | y\\|z |",
+        "```",
+    ]
+
+
+def test_spanned_headings_merge_into_one_row_and_markup_survives():
+    markup = (
+        "<style>td {color: red}</style><p>Table <b>I</b>:</p><table><thead>"
+        '<tr><th rowspan="2">alg</th><th colspan="2">EE</th></tr><tr><th>paper</th><th>ours</th></tr>'
+        "</thead><tbody><tr><td>A</td><td>1</td><td><b>2</b></td></tr></tbody></table>"
+    )
+    assert html_to_markdown(markup) == "Table **I**:\n\n| alg | EE paper | EE ours |\n|---|---|---|\n| A | 1 | **2** |"
+
+
+def test_shown_gives_html_to_the_web_and_markdown_to_latex():
+    shown = Shown("<p>EE <b>3.2</b></p>")
+    assert shown._repr_html_() == "<p>EE <b>3.2</b></p>"
+    assert shown._repr_markdown_() == "EE **3.2**" == repr(shown)
+    assert Shown("<p>x</p>", markdown="y")._repr_markdown_() == "y"
+
+
+def test_describe_start_follows_the_options():
+    text = describe_start(SolveOptions())
+    assert text.startswith('start="auto"')
+    assert all(f'"{name}"' in text for name in AUTO_STARTS["ee"])
+    assert f"{AUTO_RANK_ITERATIONS['ee']} SCA iteration" in text and "2 s slots" in text
+    assert "4 s slots" in describe_start(SolveOptions(coarse_dt=4.0))
+    assert "the scenario's slots" in describe_start(SolveOptions(strategy="merged"))
+    thr = describe_start(SolveOptions(), "throughput")
+    assert all(f'"{name}"' in thr for name in AUTO_STARTS["throughput"]) and "before any SCA iteration" in thr
+    assert describe_start(SolveOptions(start="straight")) == 'start="straight": SCA runs from "straight" alone'
+    assert '"straight", "over-source"' in describe_start(SolveOptions(start=["straight", "over-source"]))
+
+
+def test_describe_start_rejects_an_unknown_objective():
+    with pytest.raises(ValueError, match="objective must be one of ee, throughput, got 'energy'"):
+        describe_start(SolveOptions(), "energy")
