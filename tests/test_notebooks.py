@@ -34,6 +34,8 @@ def test_every_walk_through_page_has_three_exercises_with_hidden_solutions():
     import nbformat
 
     pages = {"system-model": 3, "slack-variables": 3, "taylor-bounds": 3, "dinkelbach": 3, "algorithm1": 3}
+    # the reproduction pages: at least two "predict, then compute" exercises each
+    pages |= dict.fromkeys(("figure1", "figures2-3", "figure4", "table1", "figure5", "local-optima"), 2)
     total = 0
     for name in ALL:
         text = "\n".join(
@@ -133,7 +135,10 @@ def test_algorithm1(executed):
 
 def test_figure1(executed):
     nb, workdir = executed("figure1")
-    assert glued(nb)["fig1_M"] == 3
+    g = glued(nb)
+    assert g["fig1_M"] == 3
+    assert g["f1_ex_loud"] == 3 and g["f1_ex_loud_dist"] == pytest.approx(360.555, abs=1e-3)  # (300, 800) from s
+    assert g["f1_ex_line_lo_x"] == pytest.approx(0.0, abs=3.0)  # the line's worst rate is above the jammer
     assert_image_file(workdir / "figure1.png")
 
 
@@ -153,6 +158,8 @@ def test_figures_2_and_3_and_the_claims_of_section_iv(executed):
     # the legs to and from s take the same time in both cases (Fig. 3's claim across cases)
     assert g["legs_same"] == ("Yes" if g["legs_spread"] <= 2.0 else "No") and g["legs_same"] == "Yes"
     assert g["closer"] == "Yes"
+    assert g["thr_vmax_1"] <= g["vmax"] * (1 + 1e-6) and g["f23_ex_legs_bound"] <= g["thr_arrive_1"]
+    assert g["f23_ex_T_solved"] == pytest.approx(g["f23_ex_T_predicted"], abs=3 * g["f23_ex_T_dt"])
     assert_image_file(workdir / "figure2.png")
     assert_image_file(workdir / "figure3.png")
 
@@ -163,6 +170,8 @@ def test_figure4(executed):
     assert g["ee_mean_x_4"] < g["ee_mean_x_3"] < g["ee_mean_x_2"]  # jammers on the right push Max EE left
     assert g["thr_dist_3"] < g["nj_dist_3"]
     assert g["nj_same_q"] <= 1e-9
+    assert 0 < g["thr_legs_share_3"] < 100 and g["thr_near_dist_3"] <= 100
+    assert g["f4_start"].startswith('start="auto"')
     assert_image_file(workdir / "figure4.png")
 
 
@@ -224,6 +233,8 @@ def test_figure5_and_its_claims(executed):
     assert len(rows) == g["f5_runs"] and {r["status"] for r in rows} == {"optimal"}
     changed = [r for r in rows if r["algorithm"] == "max-ee" and r["guarantee_changed"] == "True"]
     assert len(changed) == g["f5_guarantee_changed"]
+    assert g["f5_ex_same"] == "the same"  # panel a at M = 1 and panel b at T = T_a are the same runs
+    assert g["f5_ex_pm_ee_drop_1"] > 0 and g["f5_ex_pm_nj_drop_1"] > 0  # twice the jamming power costs EE
 
 
 def test_local_optima_gallery(executed):
@@ -231,6 +242,7 @@ def test_local_optima_gallery(executed):
     g = glued(nb)
     assert g["lo_starts"] >= 4 and g["lo_distinct"] >= 2
     assert g["lo_none_worse"] == "none"  # SCA never ends below its start
+    assert 0 <= g["lo_ex_swapped"] <= g["lo_ex_pairs"] == g["lo_starts"] * (g["lo_starts"] - 1) // 2
     assert g["lo_best_ee"] > g["lo_worst_ee"] and g["lo_spread"] > 0
     assert len(images(nb)) >= 1
 
