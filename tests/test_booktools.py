@@ -56,3 +56,11 @@ def test_describe_start_follows_the_options():
 def test_describe_start_rejects_an_unknown_objective():
     with pytest.raises(ValueError, match="objective must be one of ee, throughput, got 'energy'"):
         describe_start(SolveOptions(), "energy")
+
+
+def test_a_wide_table_gets_a_smaller_font_in_the_pdf_only():
+    columns = [(k, k.upper(), "d") for k in "abcdefghi"]
+    markdown = html_to_markdown(html_table([dict.fromkeys("abcdefghi", 1)], columns))
+    assert markdown.startswith("```{raw} latex\n\\begingroup\\scriptsize\n```") and markdown.endswith("\\endgroup\n```")
+    assert "| A | B | C | D | E | F | G | H | I |" in markdown
+    assert "raw" not in html_to_markdown(html_table([{"a": 1}], columns[:1]))

@@ -86,6 +86,10 @@ def show_html(markup: str) -> None:
     display(Shown(markup))
 
 
+#: LaTeX font size of a table in the PDF by its number of columns (at least), widest first.
+LATEX_SIZES = ((9, "scriptsize"), (7, "footnotesize"))
+
+
 class _TableParser(HTMLParser):
     """The cells of the HTML tables in a fragment, and the text outside them, in order."""
 
@@ -206,6 +210,9 @@ def _markdown_table(table: dict) -> str:
     text = "\n".join(lines)
     if table["caption"]:
         text = f"```{{table}} {table['caption']}\n{text}\n```"
+    size = next((size for columns, size in LATEX_SIZES if width >= columns), None)
+    if size:  # a wide table in a smaller font in the PDF, so that its columns fit the page (the web page has the HTML)
+        text = f"```{{raw}} latex\n\\begingroup\\{size}\n```\n\n{text}\n\n```{{raw}} latex\n\\endgroup\n```"
     return text
 
 
