@@ -529,15 +529,20 @@ def test_bench_classroom_repeat_shows_the_runs_before_a_failed_one_and_records_n
 
 
 def test_a_class_of_200_is_scaled_per_student_from_a_run():
-    from ueejam.classroom.records import SPARE_KERNELS, class_needs
+    """Scaled to its own class size a run gives back what it measured; each student adds one kernel's memory
+    and the same CPU, so 200 students need what one more student needs, 170 times over, beyond the run's 30."""
+    from ueejam.classroom.records import class_needs
 
-    need = class_needs(_record(30), 200)
-    assert need["kernels"] == 200 + SPARE_KERNELS
-    assert need["memory_gb"] == pytest.approx((200 + SPARE_KERNELS) * 0.25, rel=1e-12)
-    assert need["memory_pss_gb"] == pytest.approx((200 + SPARE_KERNELS) * 0.2, rel=1e-12)
-    assert need["cores"] == pytest.approx(200 * 1.2 / 60, rel=1e-12)
+    run = _record(30)
+    own = class_needs(run, 30)
+    assert own["memory_pss_gb"] == pytest.approx(run["pss_gb"], rel=1e-12)  # the run's own proportional size
+    one_more = {k: class_needs(run, 31)[k] - own[k] for k in own}
+    assert one_more["kernels"] == 1 and one_more["memory_gb"] == pytest.approx(run["kernel_rss_mb"] / 1e3)
+    big = class_needs(run, 200)
+    for key in ("kernels", "memory_gb", "memory_pss_gb", "cores"):
+        assert big[key] == pytest.approx(own[key] + 170 * one_more[key], rel=1e-9), key
     with pytest.raises(ValueError, match="students must be an integer >= 1"):
-        class_needs(_record(30), 0)
+        class_needs(run, 0)
 
 
 def test_the_packaged_runs_are_complete():

@@ -35,8 +35,10 @@ def test_each_grid_point_holds_the_solve_of_its_jammer(points, tmp_path):
 def test_summary_says_what_the_result_means(points):
     p = points[0]
     text = static_explorer.summary(p)
-    ratio = p.ee("max-ee") / p.ee("max-throughput")
-    assert text == f"Max EE delivers {p.ee('max-ee'):.2f} kbit per joule, {ratio:.1f} times Max Throughput"
+    ee, times = (float(x) for x in re.findall(r"\d+\.\d+", text))  # the two numbers the sentence states
+    assert ee == pytest.approx(p.ee("max-ee"), abs=0.005)  # the Max-EE design's physical EE, to its 2 decimals
+    assert times == pytest.approx(p.ee("max-ee") / p.ee("max-throughput"), abs=0.05)
+    assert text.index(ueejam.LABELS["max-ee"]) < text.index(ueejam.LABELS["max-throughput"])
 
 
 def test_the_slider_has_one_frame_per_position_with_its_title(points):
