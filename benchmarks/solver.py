@@ -33,14 +33,11 @@ from ueejam import model
 from ueejam.algorithms import ALGORITHMS, solve_with
 from ueejam.classroom.explorer import LIVE_DT, Explorer
 from ueejam.initial import straight_line
-from ueejam.options import SolveOptions
-from ueejam.paper.table1 import AS_PRINTED, check_table1, run_table1, table1_rows, table1_tasks
+from ueejam.options import AS_PRINTED, SolveOptions
+from ueejam.paper.table1 import check_table1, run_table1, table1_rows, table1_tasks
 from ueejam.scenario import paper_case
 from ueejam.subproblem import ExpansionPoint, build
 from ueejam.sweeps import computation
-
-#: The options of the straightforward runs: Algorithm 1 as printed (:data:`ueejam.paper.table1.AS_PRINTED`).
-STRAIGHTFORWARD = SolveOptions(**AS_PRINTED)
 
 
 class _BuiltEverySolve:
@@ -93,7 +90,7 @@ def run_bench(jobs: int | None = None, large: bool = True) -> int:
         wall_ours, cpu_ours = time.perf_counter() - t0, _cpu_seconds() - cpu0
     t0, cpu0 = time.perf_counter(), _cpu_seconds()
     plain = {
-        (t.algorithm, t.params["case"]): solve_with(t.scenario, t.algorithm, STRAIGHTFORWARD, builder=_BuiltEverySolve)
+        (t.algorithm, t.params["case"]): solve_with(t.scenario, t.algorithm, AS_PRINTED, builder=_BuiltEverySolve)
         for t in tasks
     }
     wall_plain, cpu_plain = time.perf_counter() - t0, _cpu_seconds() - cpu0

@@ -7,6 +7,7 @@ import pytest
 
 import ueejam
 from ueejam.algorithms import ALGORITHMS
+from ueejam.options import AS_PRINTED
 
 
 @pytest.mark.parametrize("algorithm", ALGORITHMS)
@@ -249,7 +250,7 @@ def test_the_benchmarks_straightforward_runs_build_every_problem_again_and_solve
     builds = []
     real = subproblem.build
     monkeypatch.setattr(solver, "build", lambda *args: builds.append(1) or real(*args))
-    plain = ueejam.algorithms.solve_with(small, "max-ee", solver.STRAIGHTFORWARD, builder=solver._BuiltEverySolve)
-    ours = ueejam.solve(small, "max-ee", options=solver.STRAIGHTFORWARD)
+    plain = ueejam.algorithms.solve_with(small, "max-ee", AS_PRINTED, builder=solver._BuiltEverySolve)
+    ours = ueejam.solve(small, "max-ee", options=AS_PRINTED)
     assert len(builds) == plain.solves == ours.solves > len(ours.history)  # one build per convex solve
     np.testing.assert_allclose(plain.q, ours.q, atol=1e-6)

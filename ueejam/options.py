@@ -207,6 +207,14 @@ SolveOptions.__doc__ = SolveOptions.__doc__.replace(
 )
 
 
+#: Table I's options (the defaults, written out): every named start ranked after one SCA step
+#: ("auto"), the paper's straight line among them, and the benchmark guarantee.
+TABLE1_OPTIONS = SolveOptions(start="auto")
+#: Algorithm 1 as printed: the nested loops from the straight-line start, at the scenario's slots
+#: only, with no guarantee (the straightforward strategy of ``python -m benchmarks solver``).
+AS_PRINTED = SolveOptions(strategy="algorithm1", start="straight", guarantee=False)
+
+
 def option_names() -> tuple[str, ...]:
     """The names of the options, in the order of :class:`SolveOptions`."""
     return tuple(f.name for f in dataclasses.fields(SolveOptions))

@@ -19,15 +19,10 @@ from ..algorithms import LABELS, TABLE_ORDER, Solution
 from ..cache import solver_versions
 from ..initial import FEASIBILITY_TOL
 from ..model import SUMMARY_LABELS
+from ..options import TABLE1_OPTIONS, SolveOptions
 from ..scenario import paper_case
 from ..sweeps import Task, run_tasks, write_csv
 
-#: Option values of :func:`ueejam.solve` for the Table I runs (keywords, ``solve(s, alg, **TABLE1_OPTIONS)``):
-#: every start ranked ("auto"), the straight line of the paper's reference (errata item 5) among them.
-TABLE1_OPTIONS = dict(start="auto")
-#: Algorithm 1 as printed: the nested loops from the straight-line start, at the scenario's slots
-#: only, with no guarantee (the straightforward strategy of ``python -m benchmarks solver``).
-AS_PRINTED = dict(strategy="algorithm1", start="straight", guarantee=False)
 #: Largest relative differences from the paper that the reproduction accepts.
 TOLERANCES = {"sum_throughput_kbit": 0.10, "energy_j": 0.20, "average_speed_m_s": 0.15}
 #: Table I's columns as (key in ``Metrics.summary()`` and the paper's CSV, heading).
@@ -71,11 +66,14 @@ def run_table1(
     cache=None,
     progress: bool = True,
     scenario_overrides: dict | None = None,
+    options: SolveOptions = TABLE1_OPTIONS,
     **option_values,
 ) -> dict[tuple[str, int], Solution]:
     """Solve the 12 runs of Table I (in parallel, through the cache).
 
-    ``option_values`` (fields of :class:`ueejam.SolveOptions`) change :data:`TABLE1_OPTIONS`.
+    ``options`` (default :data:`ueejam.options.TABLE1_OPTIONS`; e.g.
+    :data:`ueejam.options.AS_PRINTED`) with ``option_values`` (fields of
+    :class:`ueejam.SolveOptions`) changed.
 
     Returns
     -------
@@ -95,7 +93,8 @@ def run_table1(
         cache=cache,
         progress=progress,
         desc="Table I",
-        **{**TABLE1_OPTIONS, **option_values},
+        options=options,
+        **option_values,
     )
     failed = [
         f"{t.algorithm} case {t.params['case']}: {status}: {msg}"
