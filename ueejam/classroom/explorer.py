@@ -11,7 +11,7 @@ length (errata item 1); Table I's sum R / E appears only under the label
 :data:`TABLE1_LABEL`. With a jammer radius > 0 (beyond the paper) the designs are robust,
 the map shades the disks, and the worst-case EE (``ueejam.evaluate_worst_case``) is shown
 beside the EE at the listed positions. ``python -m benchmarks explorer`` times the re-solves
-(:func:`benchmarks.solver.bench_explorer`).
+(``benchmarks/solver.py``, outside the package).
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """The classroom bench's recorded runs, as the book and a lecturer read them.
 
-``python -m benchmarks classroom --record`` (:mod:`benchmarks.classroom`, in the
+``python -m benchmarks classroom --record`` (``benchmarks/classroom.py``, in the
 repository) keeps its measurements in :data:`RECORDS`; the book's explorer page reads them
 here, and :func:`class_needs` scales one of them to another class size.
 """
