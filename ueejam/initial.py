@@ -12,6 +12,10 @@ scenario exactly (to solver precision), or raises ValueError saying why it canno
   energy-efficient circular flight, :func:`best_circle`, with the jammers.
 - :func:`hover`: rush to the point of highest rate, circle it at v_min, rush to the end
   (what Max Throughput converges to).
+- :func:`hover_source` and :func:`hover_best` (a UAV that hovers, rotary-wing with v_min = 0):
+  fly to a point, stop, hover, fly on to the end (:func:`hover_path`); and
+  :func:`best_straight`, the straight line with a hover at its point nearest the source at the
+  best speed: the closed-form references of a flight with no jammers.
 - :func:`track`: the nearest feasible trajectory to any reference path (a convex
   quadratic program); the others use it when the closed form does not apply.
 - :func:`default_start`: the straight line where it is feasible, else over the source.
@@ -28,7 +32,7 @@ import cvxpy as cp
 import numpy as np
 from scipy.optimize import brentq, minimize, minimize_scalar
 
-from . import model
+from . import aircraft, model
 from .scenario import Scenario
 from .subproblem import (
     LENGTH_UNIT,
@@ -119,6 +123,9 @@ def track(scenario: Scenario, q_ref: np.ndarray, v_ref: np.ndarray | None = None
     con = [c for group in kinematics(s, q, v, a).values() for c in group]
     objective = cp.Minimize(cp.sum_squares(q - q_ref / LENGTH_UNIT) / s.N)
     what = f"the tracking problem for the {label} start (N={s.N})"
+    if s.v_min == 0:  # a UAV that hovers: no speed floor (7), one QP
+        solve_problem(cp.Problem(objective, con), what)
+        return check_feasible(s, Trajectory(*trajectory_values(q, v, a), label=label), f"the {label} start")
     if v_ref is None:
         solve_problem(cp.Problem(objective, con), what + " without the speed floor")
         v_ref = v.value
@@ -171,6 +178,8 @@ def over_source(scenario: Scenario, cruise_speed: float = 30.0, turn_margin: flo
         point lies inside the circle.
     """
     s = scenario
+    if s.v_min <= 0:
+        raise ValueError("the over-source start needs v_min > 0 (a UAV that hovers uses the 'hover-source' start)")
     c, start, end = np.array(s.source), np.array(s.start), np.array(s.end)
     hi = 0.9 * s.v_max
     r_max = min(np.linalg.norm(start - c), np.linalg.norm(end - c)) / 1.05
@@ -439,6 +448,8 @@ def loiter(
         If the tracking problem has no solution.
     """
     s = scenario
+    if s.v_min <= 0:
+        raise ValueError("the loiter start needs v_min > 0 (a UAV that hovers uses the 'hover-source' start)")
     if turn not in TURNS:
         raise ValueError(f"turn must be one of {', '.join(map(repr, TURNS))}, got {turn!r}")
     if objective not in ("ee", "throughput"):
@@ -554,6 +565,8 @@ def hover(scenario: Scenario, turn: str = "ccw") -> Trajectory:
     ValueError
         As :func:`loiter`.
     """
+    if scenario.v_min <= 0:
+        raise ValueError("the hover-ccw and hover-cw starts circle at v_min > 0 (a UAV that hovers uses 'hover-best')")
     traj = loiter(scenario, turn, hover_circle(scenario), objective="throughput", ramp_accel=0.9 * scenario.a_max)
     return dataclasses.replace(traj, label=f"hover {turn}")
 
@@ -567,3 +580,154 @@ def default_start(scenario: Scenario) -> Trajectory:
             return over_source(scenario)
         except (ValueError, SolverError) as source_error:
             raise ValueError(f"no default start: {straight_error}; and {source_error}") from None
+
+
+# ----------------------------------------------------------------- hovering (rotary-wing)
+
+
+def _stop_distance(t: np.ndarray, D: float, U: float, brake: float) -> np.ndarray:
+    """Distance flown by time t along a leg of length D: cruise at U, then brake at ``brake`` to stop at D.
+
+    A leg shorter than the braking distance U^2 / (2 brake) is flown braking from sqrt(2 brake D).
+    """
+    U = min(U, math.sqrt(2 * brake * D))
+    t_cruise = (D - U * U / (2 * brake)) / U if U > 0 else 0.0
+    x = np.clip(t - t_cruise, 0.0, U / brake if brake > 0 else 0.0)
+    return np.minimum(U * np.minimum(t, t_cruise) + U * x - brake * x**2 / 2, D)
+
+
+def _leg_time(D: float, U: float, brake: float) -> float:
+    """Duration of :func:`_stop_distance`'s leg (s)."""
+    U = min(U, math.sqrt(2 * brake * D))
+    return 0.0 if U <= 0 else (D - U * U / (2 * brake)) / U + U / brake
+
+
+def hover_path(scenario: Scenario, point, speed: float, label: str = "hover", brake: float | None = None) -> Trajectory:
+    """Fly straight to ``point`` at ``speed``, stop, hover there, and fly straight on to the end.
+
+    The first leg cruises at ``speed`` and brakes at ``brake`` (default 0.9 a_max) to a stop
+    over ``point``; the UAV hovers (v = 0) until the second leg, the first flown backwards
+    from the end, takes it there at time T. Made exactly feasible with :func:`track`.
+
+    Raises
+    ------
+    ValueError
+        If the aircraft cannot hover (v_min > 0, or a fixed-wing UAV), or the two legs at
+        ``speed`` take longer than T.
+    """
+    s = scenario
+    if not aircraft.of(s).hovers or s.v_min > 0:
+        raise ValueError(
+            f"the {label} start hovers: it needs aircraft='rotary-wing' with v_min = 0, "
+            f"got aircraft={s.aircraft!r}, v_min={s.v_min:g}"
+        )
+    if not 0 < speed <= s.v_max:
+        raise ValueError(f"speed must be in (0, v_max] = (0, {s.v_max:g}] m/s, got {speed:g}")
+    brake = 0.9 * s.a_max if brake is None else brake
+    p, start, end = np.asarray(point, dtype=float), np.array(s.start), np.array(s.end)
+    D1, D2 = float(np.linalg.norm(p - start)), float(np.linalg.norm(end - p))
+    t1, t2 = _leg_time(D1, speed, brake), _leg_time(D2, speed, brake)
+    if t1 + t2 > s.T:
+        raise ValueError(
+            f"T = {s.T:g} s is too short for the {label} start: its legs take {t1 + t2:.4g} s at {speed:.4g} m/s"
+        )
+    t = np.arange(1, s.N + 1) * s.dt
+    u1 = (p - start) / D1 if D1 > 0 else np.zeros(2)
+    u2 = (end - p) / D2 if D2 > 0 else np.zeros(2)
+    x1 = _stop_distance(t, D1, speed, brake)
+    x2 = _stop_distance(s.T - t, D2, speed, brake)  # distance still to fly, the second leg backwards
+    q_ref = np.where((t <= t1)[:, None], start + x1[:, None] * u1, end - x2[:, None] * u2)
+    return track(s, q_ref, label=label)
+
+
+def hover_source(scenario: Scenario) -> Trajectory:
+    """Fly to above the source at the max-range speed, hover, fly to the end (a UAV that hovers).
+
+    The max-range speed (least energy per metre, :meth:`ueejam.aircraft.RotaryWing.max_range_speed`)
+    flies the legs with the least energy; with no jammers the source is the point of highest
+    rate, so this is the "hover over the source" reference of a flight with no jammers. Where
+    the legs at that speed do not fit in T, they are flown faster (the slowest speed that fits).
+    """
+    s = scenario
+    U = aircraft.of(s).max_range_speed(s) if aircraft.of(s).hovers else 1.0
+    return hover_path(s, s.source, _fitting_speed(s, s.source, U), label="hover over the source")
+
+
+def hover_best(scenario: Scenario) -> Trajectory:
+    """Rush (0.9 v_max) to above :func:`best_rate_point`, hover, rush to the end: Max Throughput's hover start."""
+    s = scenario
+    p = best_rate_point(s)
+    return hover_path(s, p, _fitting_speed(s, p, 0.9 * s.v_max), label="hover at the best point")
+
+
+def _fitting_speed(s: Scenario, point, U: float) -> float:
+    """``U``, or the least speed up to v_max whose two legs via ``point`` fit in T."""
+    brake = 0.9 * s.a_max
+    D1, D2 = math.dist(s.start, point), math.dist(point, s.end)
+    legs = lambda V: _leg_time(D1, V, brake) + _leg_time(D2, V, brake) - s.T  # noqa: E731
+    if legs(U) <= 0 or legs(s.v_max) > 0:
+        return U  # fits, or nothing does (hover_path says so)
+    return brentq(legs, U, s.v_max, xtol=1e-9)
+
+
+def _straight_hover_ee(s: Scenario, speed: float, point: np.ndarray) -> float:
+    """EE (Table I's kbit/J) of the reference :func:`hover_path` via ``point`` at ``speed``, before tracking."""
+    brake = 0.9 * s.a_max
+    start, end = np.array(s.start), np.array(s.end)
+    D1, D2 = float(np.linalg.norm(point - start)), float(np.linalg.norm(end - point))
+    t = np.arange(1, s.N + 1) * s.dt
+    t1 = _leg_time(D1, speed, brake)
+    u1 = (point - start) / D1 if D1 > 0 else np.zeros(2)
+    u2 = (end - point) / D2 if D2 > 0 else np.zeros(2)
+    x1, x2 = _stop_distance(t, D1, speed, brake), _stop_distance(s.T - t, D2, speed, brake)
+    q = np.where((t <= t1)[:, None], start + x1[:, None] * u1, end - x2[:, None] * u2)
+    v = np.gradient(np.vstack([start, q]), s.dt, axis=0)[1:]
+    rate = model.rate(s, q)
+    return float(np.sum(rate)) / 1e3 / (s.dt * float(np.sum(aircraft.of(s).power(s, v, np.zeros_like(v)))))
+
+
+def best_straight(scenario: Scenario) -> Trajectory:
+    """The best straight flight from start to end: at a constant speed V, with a hover where it is spare.
+
+    Along the segment start -> end at speed V in [D / T, v_max] (D = ||end - start||), stopping
+    for the spare time T - D / V (less the braking) at the segment's point nearest the source
+    (a UAV that hovers); V maximises the EE of this reference (a grid refined by a bounded
+    search), and the result is made feasible with :func:`track`. The constant-velocity
+    :func:`straight_line` (V = D / T) is a candidate too; the better of the two by
+    :func:`ueejam.evaluate` is returned.
+    """
+    s = scenario
+    start, end, src = np.array(s.start), np.array(s.end), np.array(s.source)
+    D = float(np.linalg.norm(end - start))
+    w = float(np.clip((src - start) @ (end - start) / D**2, 0.0, 1.0)) if D > 0 else 0.0
+    foot = start + w * (end - start)
+    candidates = []
+    try:
+        candidates.append(straight_line(s))
+    except (ValueError, SolverError):
+        pass
+    brake = 0.9 * s.a_max
+    fits = lambda V: _leg_time(w * D, V, brake) + _leg_time((1 - w) * D, V, brake) <= s.T  # noqa: E731
+    grid = [V for V in np.linspace(max(D / s.T, 1e-3), s.v_max, 60) if fits(V)]
+    if grid and aircraft.of(s).hovers and s.v_min == 0:
+        score = [_straight_hover_ee(s, V, foot) for V in grid]
+        j = int(np.argmax(score))
+        lo, hi = grid[max(j - 1, 0)], grid[min(j + 1, len(grid) - 1)]
+        V = grid[j]
+        if hi > lo:
+            found = minimize_scalar(lambda x: -_straight_hover_ee(s, x, foot), bounds=(lo, hi), method="bounded")
+            V = float(found.x) if fits(found.x) and -found.fun >= score[j] else V
+        candidates.append(hover_path(s, foot, V, label=f"straight at {V:.3g} m/s"))
+    if not candidates:
+        raise ValueError("no straight flight from start to end exists for this scenario")
+    ee = [model.evaluate(s, c.q, c.v, c.a).energy_efficiency for c in candidates]
+    return candidates[int(np.argmax(ee))]
+
+
+def no_jammer_references(scenario: Scenario) -> dict[str, Trajectory]:
+    """The closed-form references of a hovering UAV with no jammers: hover over the source, best straight flight.
+
+    Both are feasible trajectories of ``scenario`` (its jammers play no part in their shape);
+    :func:`ueejam.evaluate` gives their EE.
+    """
+    return {"hover over the source": hover_source(scenario), "best straight flight": best_straight(scenario)}

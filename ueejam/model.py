@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import channel
+from . import aircraft, channel
 from .scenario import Scenario
 
 
@@ -118,10 +118,9 @@ def placement_rates(scenario: Scenario, q: np.ndarray, placements: np.ndarray) -
 
 
 def propulsion_power(scenario: Scenario, v: np.ndarray, a: np.ndarray) -> np.ndarray:
-    """Fixed-wing propulsion power per slot, c1||v||^3 + c2/||v|| (1 + ||a||^2/g^2), in W (eq. 9)."""
-    speed = np.linalg.norm(v, axis=1)
-    acc_sq = np.sum(np.asarray(a) ** 2, axis=1)
-    return scenario.c1 * speed**3 + scenario.c2 / speed * (1 + acc_sq / scenario.g**2)
+    """Propulsion power per slot in W: fixed-wing c1||v||^3 + c2/||v|| (1 + ||a||^2/g^2) (eq. 9), or the
+    rotary-wing P(||v||) of :mod:`ueejam.aircraft` (``scenario.aircraft``)."""
+    return aircraft.of(scenario).power(scenario, v, a)
 
 
 def delta_k(scenario: Scenario, v: np.ndarray) -> float:
@@ -143,15 +142,15 @@ def energy(scenario: Scenario, v: np.ndarray, a: np.ndarray) -> float:
 def energy_lower_bound(scenario: Scenario) -> float:
     """A lower bound of E_UAV over all trajectories: N dt min_V P(V) plus the least Delta_K (J).
 
-    Level flight at the speed of least power, V* = (c2 / (3 c1))^(1/4) clipped to
-    [v_min, v_max], and Delta_K at its least: the largest ||v[1]|| and the smallest
+    Level flight at the speed of least power (fixed-wing: V* = (c2 / (3 c1))^(1/4) clipped to
+    [v_min, v_max]), and Delta_K at its least: the largest ||v[1]|| and the smallest
     ||v[N]|| the boundary conditions allow. The bound is not always reached (a flight
     cannot cruise at V* and start at v_max), but where it is not positive nothing
     keeps the energy away from 0, and "maximise bits per joule" may have no answer
     (errata item 3).
     """
     s = scenario
-    V = min(max((s.c2 / (3 * s.c1)) ** 0.25, s.v_min), s.v_max)
+    V = aircraft.of(s).max_endurance_speed(s)
     p_min = float(propulsion_power(s, np.array([[V, 0.0]]), np.zeros((1, 2)))[0])  # level flight at V
     v1_sq = float(np.dot(s.v_start, s.v_start)) if s.v_start is not None else s.v_max**2
     vN_sq = float(np.dot(s.v_end, s.v_end)) if s.v_end is not None else s.v_min**2
@@ -183,7 +182,7 @@ def residuals(scenario: Scenario, q: np.ndarray, v: np.ndarray, a: np.ndarray) -
         "eq4": float(np.linalg.norm(q[-1] - end)) / L,
         "eq5": max(0.0, float(np.max(acc)) - s.a_max) / s.a_max,
         "eq6": max(0.0, float(np.max(speed)) - s.v_max) / s.v_max,
-        "eq7": max(0.0, s.v_min - float(np.min(speed))) / s.v_min,
+        "eq7": max(0.0, s.v_min - float(np.min(speed))) / s.v_min if s.v_min > 0 else 0.0,
     }
     if s.v_start is not None:
         out["v_start"] = float(np.linalg.norm(v[0] - np.array(s.v_start))) / s.v_max
@@ -308,7 +307,7 @@ def _evaluate(scenario: Scenario, q: np.ndarray, v: np.ndarray, a: np.ndarray, w
         if not np.all(np.isfinite(x)):
             raise ValueError(f"{name} must be finite")
     speed = np.linalg.norm(v, axis=1)
-    if np.any(speed <= 0):
+    if np.any(speed <= 0) and not aircraft.of(scenario).hovers:
         raise ValueError("v must be nonzero in every slot: the propulsion power c2/||v|| is infinite at rest")
     r = rate(scenario, q, worst_case)
     e = energy(scenario, v, a)

@@ -20,7 +20,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from .initial import Trajectory, hover, loiter, over_source, straight_line
+from .initial import Trajectory, hover, hover_best, hover_source, loiter, over_source, straight_line
 
 #: Named starting points, each name with the function that builds the start for a scenario.
 NAMED_STARTS: Mapping[str, Callable] = {
@@ -30,11 +30,13 @@ NAMED_STARTS: Mapping[str, Callable] = {
     "loiter-cw": functools.partial(loiter, turn="cw"),
     "hover-ccw": functools.partial(hover, turn="ccw"),
     "hover-cw": functools.partial(hover, turn="cw"),
+    "hover-source": hover_source,
+    "hover-best": hover_best,
 }
 #: What ``start="auto"`` ranks, for each objective: every one of these that exists.
 AUTO_STARTS = {
-    "ee": ("straight", "over-source", "loiter-ccw", "loiter-cw"),
-    "throughput": ("hover-ccw", "hover-cw", "over-source", "straight"),
+    "ee": ("straight", "over-source", "loiter-ccw", "loiter-cw", "hover-source"),
+    "throughput": ("hover-ccw", "hover-cw", "over-source", "straight", "hover-best"),
 }
 #: SCA iterations from each start of "auto" on the first stage's slots before they are ranked (0:
 #: ranked by the start's own objective); the best one goes on. In Table I's cases, ranking the EE
@@ -119,7 +121,9 @@ class SolveOptions:
         :func:`ueejam.over_source`), "loiter-ccw" and "loiter-cw" (the most
         energy-efficient circle round the source, flown either way, see
         ``ueejam.initial.loiter``), "hover-ccw" and "hover-cw" (a small circle over
-        the point of highest rate, see ``ueejam.initial.hover``), a
+        the point of highest rate, see ``ueejam.initial.hover``), "hover-source" and
+        "hover-best" (a UAV that hovers: stop and hover over the source, or over the point of
+        highest rate, see ``ueejam.initial.hover_path``), a
         feasible trajectory, or "auto" (default). Several starts each run SCA and the
         best result is returned; a given trajectory is itself a candidate. "auto" ranks
         every start of :data:`~ueejam.options.AUTO_STARTS` that exists on the first stage's

@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from .aircraft import AIRCRAFT_NAMES, DEFAULT_V_MIN
 from .channel import environment
 
 Point = tuple[float, float]
@@ -85,7 +86,10 @@ class Scenario:
     beta0_db : float
         Channel power gain at the reference distance of 1 m, in dB.
     v_max, v_min, a_max : float
-        Speed limits (m/s) and maximum acceleration (m/s^2), eqs. (5)-(7).
+        Speed limits (m/s) and maximum acceleration (m/s^2), eqs. (5)-(7). ``v_min``
+        None (the default) takes the aircraft's: the paper's 3 m/s for "fixed-wing",
+        0 (hovering) for "rotary-wing"; a fixed-wing UAV needs v_min > 0, a
+        rotary-wing one v_min >= 0.
     c1, c2 : float
         Aerodynamic constants of the propulsion power model, eq. (9).
     g : float
@@ -114,6 +118,21 @@ class Scenario:
         probabilistic LoS/NLoS environments, "al-hourani-suburban", "al-hourani-urban",
         "al-hourani-dense-urban", "al-hourani-highrise", with the mean channel gain
         (:mod:`ueejam.channel`).
+    aircraft : {"fixed-wing", "rotary-wing"}
+        The propulsion power model (:mod:`ueejam.aircraft`): the paper's fixed-wing
+        eq. (9) with ``c1``, ``c2`` (default), or Zeng, Xu and Zhang's (IEEE TWC 2019)
+        rotary-wing model with the fields below (beyond the paper).
+    P0, Pi : float
+        Rotary-wing blade-profile and induced power in hover (W); 79.86 and 88.63 by
+        default, Zeng, Xu and Zhang's values (P0 = delta/8 rho s A Omega^3 R^3,
+        Pi = (1 + k) W^(3/2) / sqrt(2 rho A) for their W = 20 N, R = 0.4 m,
+        Omega = 300 rad/s, delta = 0.012, k = 0.1).
+    U_tip, v0 : float
+        Rotor blade tip speed (m/s, 120) and mean rotor induced velocity in hover
+        (m/s, 4.03 = sqrt(W / (2 rho A))).
+    d0, rho, solidity, rotor_area : float
+        Fuselage drag ratio d0 (0.6), air density rho (1.225 kg/m^3), rotor solidity s
+        (0.05) and rotor disc area A (0.503 m^2) of the parasitic power 1/2 d0 rho s A V^3.
     """
 
     T: float = 150.0
@@ -129,7 +148,7 @@ class Scenario:
     noise_dbm_per_hz: float = -169.0
     beta0_db: float = -60.0
     v_max: float = 100.0
-    v_min: float = 3.0
+    v_min: float | None = None
     a_max: float = 5.0
     c1: float = 9.26e-4
     c2: float = 2250.0
@@ -140,11 +159,30 @@ class Scenario:
     kinematics: str = "paper"
     jammer_radius: float | tuple[float, ...] = 0.0
     channel: str = "free-space"
+    aircraft: str = "fixed-wing"
+    P0: float = 79.86
+    Pi: float = 88.63
+    U_tip: float = 120.0
+    v0: float = 4.03
+    d0: float = 0.6
+    rho: float = 1.225
+    solidity: float = 0.05
+    rotor_area: float = 0.503
 
     def __post_init__(self) -> None:
         set_ = lambda k, v: object.__setattr__(self, k, v)  # noqa: E731 (frozen dataclass)
-        for name in ("T", "dt", "H", "P_s", "bandwidth", "v_max", "v_min", "a_max", "c1", "c2", "g"):
+        if self.aircraft not in AIRCRAFT_NAMES:
+            raise ValueError(f"aircraft must be one of {', '.join(map(repr, AIRCRAFT_NAMES))}, got {self.aircraft!r}")
+        rotary = ("P0", "Pi", "U_tip", "v0", "d0", "rho", "solidity", "rotor_area")
+        for name in ("T", "dt", "H", "P_s", "bandwidth", "v_max", "a_max", "c1", "c2", "g", *rotary):
             set_(name, _number(name, getattr(self, name), positive=True))
+        if self.v_min is None:
+            set_("v_min", DEFAULT_V_MIN[self.aircraft])
+        hovers = self.aircraft == "rotary-wing"
+        v_min = _number("v_min", self.v_min, nonnegative=hovers)
+        if v_min <= 0 and not hovers:
+            raise ValueError(f"v_min must be > 0 for a fixed-wing UAV (only a rotary-wing one hovers), got {v_min:g}")
+        set_("v_min", v_min)
         for name in ("noise_dbm_per_hz", "beta0_db"):
             set_(name, _number(name, getattr(self, name)))
         set_("mass", _number("mass", self.mass, nonnegative=True))

@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 import cvxpy as cp
 import numpy as np
 
-from . import bounds, channel, model
+from . import aircraft, bounds, channel, model
 from .bounds import rate_lower_bound, speed_sq_lower_bound, worst_case_distance_sq_lower_bound
 from .scenario import Scenario
 
@@ -272,7 +272,6 @@ def build(scenario: Scenario, point: ExpansionPoint, objective: str = "ee", boun
     s = scenario
     N, M, ell, u = s.N, s.M, LENGTH_UNIT, SPEED_UNIT
     H, src, jam = s.H / ell, np.array(s.source) / ell, s.jammer_array / ell
-    v_min = s.v_min / u
     q_f, v_f = point.q / ell, point.v / u
 
     q, v, a = trajectory_variables(N)
@@ -283,9 +282,10 @@ def build(scenario: Scenario, point: ExpansionPoint, objective: str = "ee", boun
     delta = cp.Variable((N, M), name="delta") if M else None
     L, I = cp.multiply(point.L, l), cp.multiply(point.I, i)
 
-    V_l = speed_sq_lower_bound(v, v_f)  # V^l[n], Sec. III-B
     con = kinematics(s, q, v, a)  # (1)-(6)
-    con["(17)"] = [V_l >= v_min**2]  # v_min^2 <= V^l[n]
+    # the aircraft's power model: (17), and for "ee" (11b), (18) with tau (fixed-wing) or the slack y (rotary-wing)
+    air = aircraft.of(s).terms(s, v, a, v_f, objective, SPEED_UNIT, ACCEL_UNIT)
+    con.update(air.speed)
     # (13) P_s g_su[n] >= 1/L[n]  <=>  ||q[n] - q_s||^2 + H^2 <= P_s beta0 L_f[n] l[n]
     dist_s = cp.sum(cp.square(q - src[None, :]), axis=1) + H**2
     con["(13)"] = [cp.multiply(dist_s, ell**2 / (s.P_s * s.beta0 * point.L)) <= l]
@@ -309,17 +309,10 @@ def build(scenario: Scenario, point: ExpansionPoint, objective: str = "ee", boun
     lam = cp.Parameter(nonneg=True, name="lambda", value=0.0)
     scale = N * s.bandwidth / 1e3  # the solver sees the objective in bit/s/Hz per slot
 
-    tau, denominator = None, None
+    denominator = None
     if objective == "ee":
-        tau = cp.Variable(N, name="tau", pos=True)
-        con["(11b)"] = [tau >= v_min]  # tau[n] >= v_min
-        con["(18)"] = [cp.square(tau) <= V_l]  # tau[n]^2 <= V^l[n]
-        # c2/tau (1 + ||a||^2/g^2) = c2 ||(1, a/g)||^2 / tau <= c2 w[n]: one rotated cone per slot
-        w = cp.Variable(N, name="w")
-        ga = cp.hstack([np.ones((N, 1)), a / (s.g / ACCEL_UNIT)])
-        con["E~"] = [cp.SOC(w + tau, cp.hstack([2 * ga, cp.reshape(w - tau, (N, 1), order="C")]), axis=1)]
-        power = s.c1 * u**3 * cp.power(cp.norm(v, 2, axis=1), 3) + s.c2 / u * w  # W
-        denominator = s.dt * cp.sum(power) + _delta_k_upper(s, v * u, point.v)  # E~_UAV of (24), J
+        con.update(air.energy)
+        denominator = s.dt * cp.sum(air.power) + _delta_k_upper(s, v * u, point.v)  # E~_UAV of (24), J
         problem = cp.Problem(cp.Minimize((lam * denominator - numerator) / scale), _flatten(con))  # (25)
     else:
         problem = cp.Problem(cp.Maximize(numerator / scale), _flatten(con))
@@ -328,7 +321,8 @@ def build(scenario: Scenario, point: ExpansionPoint, objective: str = "ee", boun
         q=q,
         v=v,
         a=a,
-        tau=tau,
+        tau=air.slack if s.aircraft == "fixed-wing" else None,
+        y=air.slack if s.aircraft == "rotary-wing" else None,
         l=l,
         i=i,
         delta=delta,
