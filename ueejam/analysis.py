@@ -44,3 +44,13 @@ def describe(scenario: Scenario, q: np.ndarray, v: np.ndarray, near: float = 100
         "median_speed": float(np.median(speed)),
         "total_turns": float(np.sum(np.abs(np.diff(heading))) / (2 * np.pi)),
     }
+
+
+def hover_time(scenario: Scenario, q: np.ndarray, v: np.ndarray, near: float = 100.0, slow: float = 1.0) -> float:
+    """Seconds spent within ``near`` m (horizontally) of the source at a speed of at most ``slow`` m/s.
+
+    For a UAV that hovers (rotary-wing): how long a design stops near the source.
+    """
+    dist = np.linalg.norm(np.asarray(q, dtype=float) - np.array(scenario.source), axis=1)
+    speed = np.linalg.norm(np.asarray(v, dtype=float), axis=1)
+    return float(scenario.dt * np.sum((dist <= near) & (speed <= slow)))
