@@ -24,6 +24,7 @@ parts:
     chapters:
       - file: notebooks/robust
       - file: notebooks/los-nlos
+      - file: notebooks/rotary-wing
   - caption: Going further
     chapters:
       - file: notebooks/explorer

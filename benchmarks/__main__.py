@@ -1,9 +1,10 @@
-"""``python -m benchmarks {solver,explorer,robust,channel,classroom}``: ueejam's benchmarks (from the repository root).
+"""``python -m benchmarks {solver,explorer,robust,channel,rotary,classroom}``: ueejam's benchmarks (from the root).
 
 - solver: Table I's 12 runs, our strategy against the straightforward one (:mod:`benchmarks.solver`)
 - explorer: the classroom explorer's re-solve after small changes
 - robust: a robust Max-EE solve (jammers within disks) against today's
 - channel: a LoS/NLoS Max-EE solve of a Table I case against the free-space one (:mod:`benchmarks.channel`)
+- rotary: a rotary-wing Max-EE solve of each Table I case against the fixed-wing one (:mod:`benchmarks.rotary`)
 - classroom: a class of students in headless Chromium against a classroom server (:mod:`benchmarks.classroom`)
 
 Each prints the host gauge first (:mod:`benchmarks.host`).
@@ -44,6 +45,12 @@ def _channel(args) -> int:
     from .channel import run_bench_channel
 
     return run_bench_channel(case=args.case, channel=args.channel, every=args.all)
+
+
+def _rotary(args) -> int:
+    from .rotary import run_bench_rotary
+
+    return run_bench_rotary(cases=tuple(args.case or PAPER_CASES), dt=args.dt)
 
 
 def _classroom(args) -> int:
@@ -128,6 +135,13 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--channel", default=DEFAULT_CHANNEL, help=f"LoS/NLoS channel (default {DEFAULT_CHANNEL})")
     p.add_argument("--all", action="store_true", help="also compare EEs in every case and environment")
     p.set_defaults(func=_channel)
+
+    p = sub.add_parser("rotary", help="time a rotary-wing Max-EE solve against the fixed-wing one")
+    p.add_argument(
+        "--case", type=int, choices=tuple(PAPER_CASES), action="append", help="Table I case (repeatable; default all)"
+    )
+    p.add_argument("--dt", type=float, default=2.0, help="slot length in s (default 2)")
+    p.set_defaults(func=_rotary)
 
     p = sub.add_parser("classroom", help="load test: students in headless Chromium against a classroom server")
     p.add_argument("--students", type=positive_int, default=30, help="simulated students (default 30)")

@@ -212,3 +212,34 @@ def test_aircraft_hook_is_the_only_difference_in_the_subproblem(short):
         assert sp.variables[slack] is not None
         assert ("(18)" in sp.constraints) == (s.aircraft == "fixed-wing")
     assert aircraft.of(short).hovers and not aircraft.of(fixed).hovers
+
+
+# ----------------------------------------------------------------- the chapter
+
+
+@pytest.mark.notebook
+def test_rotary_wing_chapter(executed):
+    """The chapter notebooks/rotary-wing.ipynb: the bound's checks, Table I flown, the references."""
+    from notebook_support import glued, images
+
+    nb, _ = executed("rotary-wing")
+    g = glued(nb)
+    for name in ("P0", "Pi", "v0", "U_tip"):  # Zeng, Xu and Zhang's values follow from their primitives
+        assert g[f"rw_derived_{name}"] == pytest.approx(
+            getattr(ueejam.Scenario(aircraft="rotary-wing"), name), abs=0.01
+        )
+    assert 10.0 < g["rw_v_me"] < g["rw_v_mr"] < 20.0  # the two speeds, computed on the page
+    assert g["rw_hover_power"] == pytest.approx(79.86 + 88.63)
+    # the slack: exact at y(V), its tangent below the large side, the induced power bounded above
+    assert g["rw_equality_err"] <= 1e-12
+    assert g["rw_bound_below"] == "yes" and g["rw_induced_above"] == "yes"
+    assert g["rw_bound_tight_err"] <= 1e-6 and g["rw_value_err"] <= 1e-12 and g["rw_grad_err"] <= 1e-6
+    assert g["rw_jensen_bad"] > 0  # the induced term is not convex
+    # Table I flown: feasible, Max EE the best, and at least both no-jammer references
+    assert g["rw_max_res"] <= 1e-6 and g["rw_ee_best"] == "yes" and g["rw_refs_hold"] == "yes"
+    assert g["rw_refs_gain_min"] >= 0
+    # exercises: the student's bound equals the library's; around a hover the bound forces y >= 1
+    assert g["rw_ex_diff"] <= 1e-12 and g["rw_ex_y"] >= g["rw_ex_y_true"]
+    assert g["rw_ex_hover_y_min"] == pytest.approx(1.0, abs=1e-6)
+    assert g["rw_ex_slope_err"] <= 1e-5
+    assert len(images(nb)) >= 3

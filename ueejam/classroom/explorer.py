@@ -28,6 +28,7 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
+from ..aircraft import AIRCRAFT_NAMES, DEFAULT_V_MIN
 from ..algorithms import (
     ALGORITHMS,
     BENCHMARKS,
@@ -144,7 +145,8 @@ def plan_solve(
 ) -> SolvePlan:
     """Decide how to obtain ``algorithm``'s result for ``scenario`` from the ``previous`` one (pure).
 
-    - no previous result: "cold", ``ueejam.solve(scenario, alg)`` from the automatic starts;
+    - no previous result, or another aircraft: "cold", ``ueejam.solve(scenario, alg)`` from the
+      automatic starts;
     - the same scenario (and no guarantee to add): "unchanged";
     - a new scenario with the same design problem (Max EE without jamming when only the
       jammers, their power or radius changed): "re-evaluated", the previous trajectory under the
@@ -157,7 +159,7 @@ def plan_solve(
     and with ``guarantee=False`` otherwise.
     """
     guaranteed = algorithm == "max-ee" and benchmarks_shown
-    if previous is None:
+    if previous is None or previous.scenario.aircraft != scenario.aircraft:  # another power model: start afresh
         how = "cold"
     elif previous.scenario == scenario and (previous_guaranteed or not guaranteed):
         how = "unchanged"
@@ -244,6 +246,9 @@ class Explorer:
     jammer_radius : float, optional
         Radius in m of every jammer's position-error disk (default ``base.jammer_radius``);
         with a radius > 0 "max-ee" and "max-throughput" design for the worst case.
+    aircraft : {"fixed-wing", "rotary-wing"}, optional
+        The UAV's power model (default ``base.aircraft``); another aircraft than the base's
+        takes that aircraft's least speed v_min (3 m/s fixed-wing, 0 rotary-wing).
     algorithms : iterable of str
         Algorithms to show, from ``ueejam.ALGORITHMS``.
     shared : object, optional
@@ -260,6 +265,7 @@ class Explorer:
         jammers: Iterable[Sequence[float]] | None = None,
         P_m: float | None = None,
         jammer_radius: float | None = None,
+        aircraft: str | None = None,
         algorithms: Iterable[str] = ALGORITHMS,
         shared=None,
     ):
@@ -274,6 +280,7 @@ class Explorer:
         if isinstance(radius, (tuple, list)):
             raise ValueError("the explorer uses one jammer_radius for all jammers; give a single number")
         self.jammer_radius = radius
+        self.aircraft = self.base.aircraft if aircraft is None else aircraft
         self.jammers = [tuple(j) for j in (self.base.jammers if jammers is None else jammers)]
         self.algorithms = _check_algorithms(algorithms)
         self.error: str | None = None
@@ -286,8 +293,9 @@ class Explorer:
 
     # ----------------------------------------------------------------- parameters
     def set(self, **changes: Any) -> None:
-        """Change parameters: any of ``T``, ``dt``, ``P_m``, ``jammer_radius``, ``jammers``, ``algorithms``."""
-        allowed = ("T", "dt", "P_m", "jammer_radius", "jammers", "algorithms")
+        """Change parameters: any of
+        ``T``, ``dt``, ``P_m``, ``jammer_radius``, ``aircraft``, ``jammers``, ``algorithms``."""
+        allowed = ("T", "dt", "P_m", "jammer_radius", "aircraft", "jammers", "algorithms")
         unknown = sorted(set(changes) - set(allowed))
         if unknown:
             raise ValueError(f"unknown explorer parameter(s) {', '.join(unknown)}; allowed: {', '.join(allowed)}")
@@ -329,9 +337,18 @@ class Explorer:
     def scenario(self) -> Scenario:
         """The validated Scenario of the current parameters (raises ValueError as the library does)."""
         with self._lock:
-            return self.base.replace(
-                T=self.T, dt=self.dt, jammers=tuple(self.jammers), P_m=self.P_m, jammer_radius=self.jammer_radius
-            )
+            return self.base.replace(**self._params())
+
+    def _params(self) -> dict[str, Any]:
+        """The fields of the scenario that the explorer sets (call with the lock held)."""
+        params = dict(T=self.T, dt=self.dt, jammers=tuple(self.jammers), P_m=self.P_m, jammer_radius=self.jammer_radius)
+        if self.aircraft != self.base.aircraft:
+            if self.aircraft not in AIRCRAFT_NAMES:
+                raise ValueError(
+                    f"aircraft must be one of {', '.join(map(repr, AIRCRAFT_NAMES))}, got {self.aircraft!r}"
+                )
+            params.update(aircraft=self.aircraft, v_min=DEFAULT_V_MIN[self.aircraft])
+        return params
 
     # ----------------------------------------------------------------- solving
     def update(self, stop: Callable[[], bool] | None = None, cold: bool = False) -> bool:
@@ -356,10 +373,9 @@ class Explorer:
         stop = stop or (lambda: False)
         with self._lock:
             algorithms, records = self.algorithms, dict(self._records)
-            params = dict(
-                T=self.T, dt=self.dt, jammers=tuple(self.jammers), P_m=self.P_m, jammer_radius=self.jammer_radius
-            )
         try:
+            with self._lock:
+                params = self._params()
             scenario = self.base.replace(**params)
             if self.shared is None:
                 new = self._solve_all(scenario, algorithms, records, stop, cold)

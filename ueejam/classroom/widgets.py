@@ -22,6 +22,7 @@ from typing import Any
 
 import ipywidgets as widgets
 
+from ..aircraft import AIRCRAFT_LABELS, AIRCRAFT_NAMES
 from ..algorithms import ALGORITHMS, LABELS
 from ..plotting import PROJECTOR_PX
 from ..scenario import Scenario
@@ -93,8 +94,8 @@ class ExplorerApp:
     ----------
     widget : ipywidgets.HBox
         The whole explorer (displaying the app displays it).
-    T, dt, P_m, jammer_radius : ipywidgets widgets
-        Flight time slider, slot length dropdown, jammer power (log) slider, and the
+    T, dt, aircraft, P_m, jammer_radius : ipywidgets widgets
+        Flight time slider, slot length dropdown, aircraft dropdown, jammer power (log) slider, and the
         slider of the jammers' position-error radius (m; 0 is the paper, > 0 designs robustly).
     algorithm_boxes : dict of str to ipywidgets.Checkbox
     jammer_rows : ipywidgets.VBox
@@ -131,6 +132,14 @@ class ExplorerApp:
             style=slider["style"],
             layout=slider["layout"],
         )
+        self.aircraft = widgets.Dropdown(
+            options=[(AIRCRAFT_LABELS[a], a) for a in AIRCRAFT_NAMES],
+            value=ex.aircraft,
+            description="aircraft",
+            style=slider["style"],
+            layout=slider["layout"],
+        )
+        self.aircraft.tooltip = "fixed-wing: the paper's power model; rotary-wing: Zeng, Xu and Zhang's (it can hover)"
         self.P_m = widgets.FloatLogSlider(
             value=float(ex.P_m), base=10, min=-3, max=1, step=0.1, description="P_m (W)", readout_format=".3g", **slider
         )
@@ -168,6 +177,7 @@ class ExplorerApp:
         for w, name in (
             (self.T, "T"),
             (self.dt, "dt"),
+            (self.aircraft, "aircraft"),
             (self.P_m, "P-m"),
             (self.jammer_radius, "jammer-radius"),
             (self.status, "status"),
@@ -183,6 +193,7 @@ class ExplorerApp:
 
         self.T.observe(lambda c: self._changed(T=c.new), "value")
         self.dt.observe(lambda c: self._changed(dt=c.new), "value")
+        self.aircraft.observe(lambda c: self._changed(aircraft=c.new), "value")
         self.P_m.observe(lambda c: self._changed(P_m=c.new), "value")
         self.jammer_radius.observe(lambda c: self._changed(jammer_radius=c.new), "value")
         for box in self.algorithm_boxes.values():
@@ -197,6 +208,7 @@ class ExplorerApp:
                 widgets.HTML("<b>Flight</b>"),
                 self.T,
                 self.dt,
+                self.aircraft,
                 widgets.HTML("<b>Jammers</b>"),
                 self.P_m,
                 self.jammer_radius,
