@@ -214,6 +214,37 @@ def test_aircraft_hook_is_the_only_difference_in_the_subproblem(short):
     assert aircraft.of(short).hovers and not aircraft.of(fixed).hovers
 
 
+# ----------------------------------------------------------------- the explorer
+
+
+def test_explorer_offers_the_aircraft():
+    from ueejam.classroom.explorer import Explorer
+
+    ex = Explorer(T=60.0, dt=2.0, aircraft="rotary-wing", algorithms=["max-ee-no-jamming"])
+    assert ex.scenario().aircraft == "rotary-wing" and ex.scenario().v_min == 0.0
+    assert ex.update(), ex.error
+    first = ex.results["max-ee-no-jamming"]
+    assert first.scenario.aircraft == "rotary-wing" and first.metrics.max_residual <= 1e-6
+    ex.set(aircraft="fixed-wing")  # back to the base's aircraft and its v_min
+    assert ex.scenario() == ueejam.Scenario(T=60.0, dt=2.0)
+    assert ex.update(), ex.error
+    assert ex.records["max-ee-no-jamming"].how == "cold"  # another power model: no warm start
+    ex.set(aircraft="blimp")
+    assert not ex.update()
+    assert "aircraft must be one of 'fixed-wing', 'rotary-wing', got 'blimp'" in ex.error
+
+
+def test_explorer_widget_has_the_aircraft_dropdown():
+    from ueejam.classroom.explorer import Explorer
+    from ueejam.classroom.widgets import ExplorerApp
+
+    app = ExplorerApp(Explorer(T=60.0, dt=2.0), start=False)
+    assert [value for _, value in app.aircraft.options] == list(aircraft.AIRCRAFT_NAMES)
+    assert app.aircraft.value == "fixed-wing"
+    app.explorer.set(aircraft="rotary-wing")
+    assert app.explorer.scenario().v_min == 0.0
+
+
 # ----------------------------------------------------------------- the chapter
 
 
