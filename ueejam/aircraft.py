@@ -5,20 +5,20 @@ Two aircraft, one small class each, chosen by ``Scenario.aircraft``:
 - :class:`FixedWing`, the paper's: P = c1 ||v||^3 + c2 / ||v|| (1 + ||a||^2 / g^2), eq. (9),
   with the slack tau of (11b), (17) and (18) in the subproblem.
 - :class:`RotaryWing` (beyond the paper): Zeng, Xu and Zhang's (IEEE TWC 2019) level-flight
-  power of a rotary-wing UAV at speed V,
+  power of a rotary-wing UAV at speed V::
 
       P(V) = P0 (1 + 3 V^2 / U_tip^2) + Pi (sqrt(1 + V^4 / (4 v0^4)) - V^2 / (2 v0^2))^(1/2)
-             + 1/2 d0 rho s A V^3,
+             + 1/2 d0 rho s A V^3
 
-  the blade-profile, induced and parasitic powers; like that paper, no acceleration term.
+  (the blade-profile, induced and parasitic powers); like that paper, no acceleration term.
   The induced term is not convex in v; the slack y[n] >= 0 with
   y^2 + ||v||^2 / v0^2 >= 1 / y^2 (the power written with Pi y) has a convex large side,
   whose tangent at (y_f, v_f) gives the inner bound :func:`slack_bound` (the pattern of
   (17)-(18)).
 
-Each class supplies (a) :meth:`power`, the numpy power per slot, and (b) :meth:`terms`, the
-cvxpy constraints and the power expression of the subproblem around an expansion point,
-so :func:`ueejam.subproblem.build` calls one hook for either aircraft.
+Each class supplies (a) ``power``, the numpy power per slot, and (b) ``terms``, the cvxpy
+constraints and the power expression of the subproblem around an expansion point, so
+:func:`ueejam.subproblem.build` calls one hook for either aircraft.
 """
 
 from __future__ import annotations

@@ -89,7 +89,8 @@ class Scenario:
         Speed limits (m/s) and maximum acceleration (m/s^2), eqs. (5)-(7). ``v_min``
         None (the default) takes the aircraft's: the paper's 3 m/s for "fixed-wing",
         0 (hovering) for "rotary-wing"; a fixed-wing UAV needs v_min > 0, a
-        rotary-wing one v_min >= 0.
+        rotary-wing one v_min >= 0. The value is resolved when the scenario is built, so
+        ``replace(aircraft=...)`` keeps it: give ``v_min`` too.
     c1, c2 : float
         Aerodynamic constants of the propulsion power model, eq. (9).
     g : float
