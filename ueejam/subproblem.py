@@ -182,7 +182,8 @@ class Subproblem:
     problem : cvxpy.Problem
     variables : dict
         The cvxpy variables ``q, v, a, tau`` (scaled units; ``tau`` is None for Max
-        Throughput), the scaled slacks ``l, i, delta``, and the paper's slacks as
+        Throughput and for a rotary-wing UAV, whose slack of the induced power is ``y``,
+        :mod:`ueejam.aircraft`), the scaled slacks ``l, i, delta``, and the paper's slacks as
         expressions in SI units: ``L = L_f l`` (1/W), ``I = I_f i`` (W) and
         ``d = d_f delta`` (m^2, M columns; None without jammers).
     lam : cvxpy.Parameter
