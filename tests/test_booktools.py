@@ -64,3 +64,5 @@ def test_a_wide_table_gets_a_smaller_font_in_the_pdf_only():
     assert markdown.startswith("```{raw} latex\n\\begingroup\\scriptsize\n```") and markdown.endswith("\\endgroup\n```")
     assert "| A | B | C | D | E | F | G | H | I |" in markdown
     assert "raw" not in html_to_markdown(html_table([{"a": 1}], columns[:1]))
+    signs = html_to_markdown(html_table([{"a": -0.004, "b": "a-1"}], [("a", "A", "+.1%"), ("b", "B", "")]))
+    assert "| \u22120.4% | a-1 |" in signs  # a minus sign LaTeX does not break after; a hyphen in a word stays

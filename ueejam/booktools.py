@@ -88,6 +88,8 @@ def show_html(markup: str) -> None:
 
 #: LaTeX font size of a table in the PDF by its number of columns (at least), widest first.
 LATEX_SIZES = ((9, "scriptsize"), (7, "footnotesize"))
+#: A hyphen used as the sign of a number in a table cell.
+MINUS = re.compile(r"(?<![\w.])-(?=\d)")
 
 
 class _TableParser(HTMLParser):
@@ -203,7 +205,8 @@ def _markdown_table(table: dict) -> str:
         titles, body = (body[0] + [""] * width)[:width], body[1:]
 
     def line(cells):
-        cells = (list(cells) + [""] * width)[:width]
+        # a minus sign, not a hyphen, before a number: LaTeX breaks a line after a hyphen ("-" / "0.4 %")
+        cells = [MINUS.sub("\u2212", c) for c in (list(cells) + [""] * width)[:width]]
         return "| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |"
 
     lines = [line(titles), "|" + "|".join(["---"] * width) + "|", *(line(r) for r in body)]
