@@ -27,10 +27,11 @@ def test_channel_is_validated_with_the_allowed_values():
     assert s.channel == "al-hourani-urban" and s.without_jammers().channel == "al-hourani-urban"
 
 
-def test_a_los_channel_with_jammers_in_disks_is_rejected():
-    with pytest.raises(ValueError, match=r"jammer_radius > 0 \(the robust design\) needs channel='free-space'"):
-        ueejam.Scenario(channel="al-hourani-urban", jammer_radius=50.0)
+def test_a_los_channel_takes_jammers_in_disks_and_still_validates_the_radii():
+    assert ueejam.Scenario(channel="al-hourani-urban", jammer_radius=50.0).jammer_radii.tolist() == [50.0]
     assert ueejam.Scenario(channel="al-hourani-urban", jammer_radius=0.0).jammer_radius == 0.0
+    with pytest.raises(ValueError, match=r"jammer_radius must be >= 0, got -5"):
+        ueejam.Scenario(channel="al-hourani-urban", jammer_radius=-5.0)
 
 
 def test_printed_bound_height_is_rejected_with_a_los_channel(small):

@@ -37,6 +37,14 @@ A bound of the form "tangent in q plus K/2 ||q - q_f||^2" on D(rho(q)) is valid 
 its K must be at least twice the largest slope D'(rho) over the flight area, reached far
 from the node where the links are NLoS: tens of times the free-space K = 2, at every
 expansion point, while the bounds on psi adapt to each expansion point.
+
+Extensions that combine (the end of the module). The subproblem takes its (13) and (23)
+from two objects chosen once from the scenario: the channel's terms
+(:func:`channel_terms`: :class:`FreeSpaceTerms` or :class:`LosNlosTerms`) and the jammer
+uncertainty (:func:`uncertainty_set`: :class:`KnownPositions` or :class:`Disks`), which
+gives the squared horizontal distance rho_m(q) to each jammer's worst point and an affine
+lower bound of it. The channel's upper bound of psi at rho_m(q_f) on that lower bound is
+(23) for any pair; the model evaluates D(rho_m(q)) with the same rho_m.
 """
 
 from __future__ import annotations
@@ -263,21 +271,127 @@ def source_constraint(scenario: Scenario, q_f: np.ndarray, q, l, ell: float) -> 
     return [lhs <= b.rho_f / ell**2 + cp.multiply(alpha, l - 1), l >= b.x_0 / b.x_f]  # and x >= D(0)
 
 
-def jammer_constraint(scenario: Scenario, q_f: np.ndarray, q, delta, ell: float) -> list:
+def jammer_constraint(scenario: Scenario, q_f: np.ndarray, q, delta, ell: float, rho_f=None, rho_l=None) -> list:
     """(23) for a LoS/NLoS channel, on the scaled variables (q in ell, d_m = d_f delta).
 
-    psi(d_m) <= rho_m(q) by the upper bound of psi and the tangent rho^l_m of (22):
+    psi(d_m) <= rho_m(q) by the upper bound of psi at rho_f and a lower bound rho^l_m of rho_m:
     rho_f + psi'_f d_f (delta - 1) + c d_f^2 / 2 (delta - 1)^2 <= rho^l_m(q), all over ell^2.
+    By default rho_m is the squared horizontal distance to the listed jammer, rho_f its value at
+    q_f and rho^l_m its tangent (22) without H^2; a :class:`Disks` uncertainty passes the worst
+    point's rho_f (m^2) and its tangent rho_l (in ell^2) instead.
     """
     jam = scenario.jammer_array
-    rho_f = np.sum((q_f[:, None, :] - jam[None, :, :]) ** 2, axis=-1)  # (N, M)
+    if rho_f is None:
+        rho_f = KnownPositions().rho(q_f, jam)  # (N, M)
+        rho_l = distance_sq_lower_bound(q, q_f / ell, jam / ell, 0.0)  # the tangent of rho_m, (22) without H^2
     bounds = [psi_bound(scenario, jam[m], rho_f[:, m], "above") for m in range(scenario.M)]
     stack = lambda f: np.column_stack([f(b) for b in bounds])
     alpha = stack(lambda b: b.slope * b.x_f) / ell**2
     kappa = stack(lambda b: 0.5 * b.c * b.x_f**2) / ell**2
-    pinned = stack(lambda b: b.pinned).astype(float)  # right above a jammer: d_m <= d_f
-    q_l = distance_sq_lower_bound(q, q_f / ell, jam / ell, 0.0)  # the tangent of rho_m, (22) without H^2
+    pinned = stack(lambda b: b.pinned).astype(float)  # right above a jammer's worst point: d_m <= d_f
     return [
-        rho_f / ell**2 + cp.multiply(alpha, delta - 1) + cp.multiply(kappa, cp.square(delta - 1)) <= q_l,
+        rho_f / ell**2 + cp.multiply(alpha, delta - 1) + cp.multiply(kappa, cp.square(delta - 1)) <= rho_l,
         cp.multiply(pinned, delta - 1) <= 0,
     ]
+
+
+# ================================================================== the extensions: one object each
+# The subproblem asks the scenario's channel for its (13) and (23), and the scenario's jammer
+# uncertainty for the squared horizontal distance rho_m(q) from the UAV to each jammer's worst
+# point and a lower bound of it; no branch per extension, so every combination builds.
+#
+# Why the combination is valid. With any channel whose inverse gain D(rho) increases with the
+# squared horizontal distance, the mean gain falls with distance, so the worst point of a
+# jammer's uncertainty set is its nearest one, and (20) reads d_m <= D(rho_m(q)), i.e.
+# psi(d_m) <= rho_m(q) with psi = D^{-1} increasing. The channel supplies U >= psi (its upper
+# bound of psi at rho_f = rho_m(q_f)), the uncertainty set an affine rho^l_m <= rho_m, tight
+# with rho_m's gradient at q_f. Then U(d_m) <= rho^l_m(q) gives psi(d_m) <= U(d_m) <= rho^l_m(q)
+# <= rho_m(q): a restriction of (20), tight with matched gradients at (d_f, q_f), where d_f =
+# D(rho_f). Free space (psi(x) = x - H^2, U = psi) with known positions is the printed (23).
+
+
+@dataclass(frozen=True)
+class KnownPositions:
+    """The paper's jammers, at their listed positions: rho_m(q) = ||q - q_m||^2."""
+
+    def rho(self, q: np.ndarray, q_m: np.ndarray) -> np.ndarray:
+        """||q[n] - q_m||^2, shape (N, M) (numpy; any one length unit)."""
+        q, q_m = (np.asarray(x, dtype=float).reshape(-1, 2) for x in (q, q_m))
+        return np.sum((q[:, None, :] - q_m[None, :, :]) ** 2, axis=-1)
+
+    def rho_lower_bound(self, q, q_f: np.ndarray, q_m: np.ndarray, unit: float = 1.0):
+        """The tangent of rho_m at q_f: eq. (22) without H^2, in ``unit``^2 for q, q_f, q_m in ``unit``."""
+        return distance_sq_lower_bound(q, q_f, q_m, 0.0)
+
+
+@dataclass(frozen=True)
+class Disks:
+    """Beyond the paper: jammer m anywhere in the disk of radius ``radii[m]`` (m) around q_m.
+
+    rho_m(q) = ((||q - q_m|| - r_m)^+)^2, the squared horizontal distance to the disk's point
+    nearest the UAV (the worst one under any channel whose gain falls with distance).
+    """
+
+    radii: np.ndarray
+
+    def rho(self, q: np.ndarray, q_m: np.ndarray) -> np.ndarray:
+        """((||q[n] - q_m|| - r_m)^+)^2, shape (N, M), in m^2 (q, q_m in m); r_m = 0 gives ||q - q_m||^2."""
+        rho_sq = KnownPositions().rho(q, q_m)
+        gap = np.maximum(np.sqrt(rho_sq) - self.radii[None, :], 0.0)
+        return np.where(self.radii[None, :] == 0, rho_sq, gap**2)
+
+    def rho_lower_bound(self, q, q_f: np.ndarray, q_m: np.ndarray, unit: float = 1.0):
+        """The tangent of rho_m at q_f (:func:`worst_case_distance_sq_lower_bound` without H^2), in ``unit``^2."""
+        return worst_case_distance_sq_lower_bound(q, q_f, q_m, 0.0, self.radii / unit)
+
+
+def uncertainty_set(scenario: Scenario) -> KnownPositions | Disks:
+    """The jammer uncertainty of ``scenario``: :class:`Disks` if a radius is > 0, else :class:`KnownPositions`."""
+    radii = scenario.jammer_radii
+    return Disks(radii) if np.any(radii > 0) else KnownPositions()
+
+
+@dataclass(frozen=True)
+class FreeSpaceTerms:
+    """The paper's channel, D = rho + H^2: (13) and (23) as printed (eq. (23) with H^2, errata item 2).
+
+    ``bound_height=False`` leaves H^2 out of (23), the bound as printed in (22).
+    """
+
+    bound_height: bool = True
+
+    def source(self, scenario: Scenario, point, q, l, ell: float) -> list:
+        """(13) ||q[n] - q_s||^2 + H^2 <= P_s beta0 L_f[n] l[n], on the scaled variables (q in ell, L = L_f l)."""
+        s = scenario
+        dist_s = cp.sum(cp.square(q - np.array(s.source)[None, :] / ell), axis=1) + (s.H / ell) ** 2
+        return [cp.multiply(dist_s, ell**2 / (s.P_s * s.beta0 * point.L)) <= l]
+
+    def jammer(self, scenario: Scenario, point, rho_f: np.ndarray, rho_l, delta, ell: float) -> list:
+        """(23) d_f delta <= rho^l_m(q) + H^2, all over ell^2 (d_m = d_f delta, rho^l_m in ell^2)."""
+        h_sq = (scenario.H / ell) ** 2 if self.bound_height else 0.0
+        return [cp.multiply(point.d / ell**2, delta) <= rho_l + h_sq]
+
+
+@dataclass(frozen=True)
+class LosNlosTerms:
+    """A LoS/NLoS channel (:mod:`ueejam.channel`): the psi surrogates of the module docstring."""
+
+    def source(self, scenario: Scenario, point, q, l, ell: float) -> list:
+        """(13) by :func:`source_constraint`."""
+        return source_constraint(scenario, point.q, q, l, ell)
+
+    def jammer(self, scenario: Scenario, point, rho_f: np.ndarray, rho_l, delta, ell: float) -> list:
+        """(23) by :func:`jammer_constraint` at the worst points' distances rho_f (m^2) and the bound rho_l."""
+        return jammer_constraint(scenario, point.q, None, delta, ell, rho_f=rho_f, rho_l=rho_l)
+
+
+def channel_terms(scenario: Scenario, bound_height: bool = True) -> FreeSpaceTerms | LosNlosTerms:
+    """The bound terms of ``scenario.channel``; ``bound_height=False`` (printed (22)) is for free space only."""
+    if environment(scenario.channel) is None:
+        return FreeSpaceTerms(bound_height)
+    if not bound_height:
+        raise ValueError(
+            f"bound_height=False (the printed eq. (22)) is for the free-space channel only, "
+            f"not channel={scenario.channel!r}"
+        )
+    return LosNlosTerms()

@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import channel
+from . import bounds, channel
 from .scenario import Scenario
 
 
@@ -63,16 +63,17 @@ def worst_case_distance_sq(q: np.ndarray, points: np.ndarray, radius: np.ndarray
 
 
 def jammer_distance_sq(scenario: Scenario, q: np.ndarray, worst_case: bool = False) -> np.ndarray:
-    """Squared distances UAV-jammer (m^2), shape (N, M): at the listed positions, or the worst case.
+    """Inverse gains beta0 / g_mu[n] of the jammers (m^2), shape (N, M): at the listed positions, or the worst case.
 
-    With ``worst_case`` each jammer sits at the point of its disk (radius
-    ``scenario.jammer_radii``) nearest the UAV, in every slot.
+    The channel's D (:mod:`ueejam.channel`; the squared 3-D distance in free space) of the
+    squared horizontal distance to each jammer. With ``worst_case`` each jammer sits at
+    the point of its disk (radius ``scenario.jammer_radii``) nearest the UAV, in every
+    slot: D(((||q - q_m|| - r_m)^+)^2), the least gain's inverse, as D increases with the
+    distance (:func:`ueejam.bounds.uncertainty_set`).
     """
-    if scenario.channel != channel.FREE_SPACE:  # LoS/NLoS: the inverse gain beta0 / g (no radii, see Scenario)
-        return inverse_gain(scenario, q, scenario.jammer_array)
-    if worst_case:
-        return worst_case_distance_sq(q, scenario.jammer_array, scenario.jammer_radii, scenario.H)
-    return distance_sq(q, scenario.jammer_array, scenario.H)
+    jammers = bounds.uncertainty_set(scenario) if worst_case else bounds.KnownPositions()
+    rho = jammers.rho(q, scenario.jammer_array)
+    return channel.inverse_gain_of_rho(scenario.channel, rho, scenario.H)
 
 
 def jamming_plus_noise(scenario: Scenario, d: np.ndarray) -> np.ndarray:

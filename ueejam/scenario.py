@@ -107,7 +107,8 @@ class Scenario:
         Radius r_m (m) of the disk around each listed jammer position in which the jammer
         may really be: one value for all jammers, or one per jammer. 0 (the default) is
         the paper, positions known exactly; with r_m > 0 the EE designs defend against
-        the worst point of each disk (beyond the paper, see ``ueejam.evaluate_worst_case``).
+        the worst point of each disk (beyond the paper, see ``ueejam.evaluate_worst_case``),
+        under any ``channel``.
     channel : str
         The air-to-ground channel of every link (source and jammers): "free-space" (the
         default, the paper's beta0 / d^2) or one of Al-Hourani et al.'s (2014)
@@ -179,11 +180,6 @@ class Scenario:
             )
         else:
             set_("jammer_radius", _number("jammer_radius", self.jammer_radius, nonnegative=True))
-        if self.channel != "free-space" and np.any(self.jammer_radii > 0):
-            raise ValueError(
-                f"jammer_radius > 0 (the robust design) needs channel='free-space', got "
-                f"channel={self.channel!r}: the LoS/NLoS bounds do not cover jammers in disks"
-            )
 
         N = self.T / self.dt
         if abs(N - round(N)) > 1e-9 * max(1.0, N) or round(N) < 2:

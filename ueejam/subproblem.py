@@ -29,8 +29,8 @@ from dataclasses import dataclass, field
 import cvxpy as cp
 import numpy as np
 
-from . import bounds, channel, model
-from .bounds import rate_lower_bound, speed_sq_lower_bound, worst_case_distance_sq_lower_bound
+from . import bounds, model
+from .bounds import rate_lower_bound, speed_sq_lower_bound
 from .scenario import Scenario
 
 LENGTH_UNIT = 100.0  # m: squared distances are in units of (100 m)^2 (errata item 7)
@@ -97,8 +97,8 @@ class ExpansionPoint:
     L: np.ndarray  # 1 / (P_s g_su[n]): (13) with equality, 1/W
     I: np.ndarray  # sum_m P_m g_mu[n] + sigma^2: (14) with equality, W
     d: np.ndarray  # ||q_f[n] - q_m||^2 with the height: (20) with equality, m^2, (N, M)
-    # (with jammer radii r_m > 0, I and d are the worst case: each jammer at its disk's point nearest q_f[n];
-    # with a LoS/NLoS channel, d is the inverse gain beta0 / g_mu[n] of ueejam.channel)
+    # (d is the inverse gain beta0 / g_mu[n]: with a LoS/NLoS channel, D of ueejam.channel; with jammer
+    # radii r_m > 0, I and d are the worst case: each jammer at its disk's point nearest q_f[n])
 
     @classmethod
     def at(cls, scenario: Scenario, q: np.ndarray, v: np.ndarray) -> ExpansionPoint:
@@ -248,11 +248,12 @@ def build(scenario: Scenario, point: ExpansionPoint, objective: str = "ee", boun
     ----------
     scenario : Scenario
         The design scenario; its jammers are the ones the subproblem defends against
-        (pass ``scenario.without_jammers()`` for "Max EE without jamming"). With
-        ``jammer_radius`` > 0 it defends against each jammer's worst point of its disk
-        (the robust extension): (19) and (23) keep their form, with the bound of
-        :func:`ueejam.bounds.worst_case_distance_sq_lower_bound` in (23), and the
-        problem stays a second-order cone program.
+        (pass ``scenario.without_jammers()`` for "Max EE without jamming"). Its channel
+        (:func:`ueejam.bounds.channel_terms`: free space or LoS/NLoS) supplies (13) and
+        (23), its jammer uncertainty (:func:`ueejam.bounds.uncertainty_set`: known
+        positions, or disks of radius ``jammer_radius`` > 0, the robust extension) the
+        squared horizontal distance to each jammer's worst point and its lower bound in
+        (23); every combination builds, and the problem stays a second-order cone program.
     point : ExpansionPoint
         The previous iterate (q_f, v_f) with its tight slacks, in SI units.
     objective : {"ee", "throughput"}
@@ -264,14 +265,11 @@ def build(scenario: Scenario, point: ExpansionPoint, objective: str = "ee", boun
     """
     if objective not in OBJECTIVES:
         raise ValueError(f"objective must be one of {OBJECTIVES}, got {objective!r}")
-    if not bound_height and scenario.channel != channel.FREE_SPACE:
-        raise ValueError(
-            f"bound_height=False (the printed eq. (22)) is for the free-space channel only, "
-            f"not channel={scenario.channel!r}"
-        )
     s = scenario
+    link = bounds.channel_terms(s, bound_height)  # free space or LoS/NLoS: its (13) and (23)
+    jammers = bounds.uncertainty_set(s)  # known positions or disks: rho_m(q) and its lower bound
     N, M, ell, u = s.N, s.M, LENGTH_UNIT, SPEED_UNIT
-    H, src, jam = s.H / ell, np.array(s.source) / ell, s.jammer_array / ell
+    jam = s.jammer_array / ell
     v_min = s.v_min / u
     q_f, v_f = point.q / ell, point.v / u
 
@@ -286,21 +284,16 @@ def build(scenario: Scenario, point: ExpansionPoint, objective: str = "ee", boun
     V_l = speed_sq_lower_bound(v, v_f)  # V^l[n], Sec. III-B
     con = kinematics(s, q, v, a)  # (1)-(6)
     con["(17)"] = [V_l >= v_min**2]  # v_min^2 <= V^l[n]
-    # (13) P_s g_su[n] >= 1/L[n]  <=>  ||q[n] - q_s||^2 + H^2 <= P_s beta0 L_f[n] l[n]
-    dist_s = cp.sum(cp.square(q - src[None, :]), axis=1) + H**2
-    con["(13)"] = [cp.multiply(dist_s, ell**2 / (s.P_s * s.beta0 * point.L)) <= l]
-    if s.channel != channel.FREE_SPACE:  # LoS/NLoS: rho_s(q) <= a lower bound of psi(P_s beta0 L)
-        con["(13)"] = bounds.source_constraint(s, point.q, q, l, ell)
+    con["(13)"] = link.source(s, point, q, l, ell)  # P_s g_su[n] >= 1/L[n]
     if M:
         # (19) sum_m P_m beta0 / d_m[n] + sigma^2 <= I[n], divided by I_f[n]
         jam_coef = s.jammer_powers[None, :] * s.beta0 / (point.d * point.I[:, None])
         con["(19)"] = [cp.sum(cp.multiply(jam_coef, cp.inv_pos(delta)), axis=1) + s.noise_power / point.I <= i]
         con["(21)"] = [delta >= 0]  # d_m[n] >= 0
-        # q^l_{u,m}[n] of (22); with radii r_m > 0, the tangent of the worst case (robust extension, bounds.py)
-        q_l = worst_case_distance_sq_lower_bound(q, q_f, jam, H if bound_height else 0.0, s.jammer_radii / ell)
-        con["(23)"] = [cp.multiply(point.d / ell**2, delta) <= q_l]  # d_m[n] <= q^l_{u,m}[n]
-        if s.channel != channel.FREE_SPACE:  # LoS/NLoS: an upper bound of psi(d_m[n]) <= q^l_{u,m}[n]
-            con["(23)"] = bounds.jammer_constraint(s, point.q, q, delta, ell)
+        # (23) d_m[n] <= q^l_{u,m}[n]: the channel's bound on the uncertainty set's lower bound rho^l_m of (22)
+        rho_f = jammers.rho(point.q, s.jammer_array)  # m^2, each jammer's worst point at q_f
+        rho_l = jammers.rho_lower_bound(q, q_f, jam, ell)  # in ell^2
+        con["(23)"] = link.jammer(s, point, rho_f, rho_l, delta, ell)
     else:
         con["(14)"] = [s.noise_power / point.I <= i]  # no jammers: sigma^2 <= I[n]
 
