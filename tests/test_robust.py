@@ -2,7 +2,8 @@
 
 The worst-case distance, its first-order bound (a global under-estimator, tight and
 gradient-matched at the expansion point, the paper's (22) when r = 0), the worst-case
-evaluation, the robust subproblem, and the validation of ``jammer_radius``.
+evaluation, the robust subproblem, the validation of ``jammer_radius``, and disks under a
+LoS/NLoS channel (issue 24: the worst point, the composed bound of (23), the design).
 """
 
 from __future__ import annotations
@@ -326,3 +327,160 @@ def test_placement_efficiency_is_evaluate_at_each_placement_for_every_channel(ch
     ee = placement_efficiency(s, t.q, t.v, t.a, P)
     expected = [ueejam.evaluate(s.replace(jammers=p), t.q, t.v, t.a).energy_efficiency for p in P]
     np.testing.assert_allclose(ee, expected, rtol=1e-12)
+
+
+# ----------------------------------------------------------------------------- disks under a LoS/NLoS channel
+CHANNELS = sorted(ueejam.channel.CHANNELS)
+
+
+@pytest.mark.parametrize("name", CHANNELS)
+def test_the_worst_point_of_a_disk_is_the_nearest_under_every_channel(name):
+    """The mean gain falls with distance, so no point of a disk jams harder than its nearest one."""
+    s = Scenario(jammers=((100.0, -50.0), (600.0, 700.0)), jammer_radius=(80.0, 300.0), channel=name)
+    rng = np.random.default_rng(4)
+    q = np.vstack([rng.uniform(-1000, 1500, size=(40, 2)), s.jammer_array + [[30.0, 0.0], [0.0, 310.0]]])
+    wc = model.jammer_distance_sq(s, q, worst_case=True)  # D(((||q - q_m|| - r_m)^+)^2)
+    rad, ang = np.meshgrid(np.linspace(0, 1, 21), np.linspace(0, 2 * np.pi, 73))
+    for m in range(s.M):
+        pts = s.jammer_array[m] + s.jammer_radii[m] * np.column_stack(
+            [(rad * np.cos(ang)).ravel(), (rad * np.sin(ang)).ravel()]
+        )
+        D = model.inverse_gain(s, q, pts)  # every point of the disk (a dense polar grid)
+        assert np.all(D.min(axis=1) >= wc[:, m] * (1 - 1e-12))
+        gap = np.maximum(np.linalg.norm(q - s.jammer_array[m], axis=1) - s.jammer_radii[m], 0.0)
+        np.testing.assert_allclose(wc[:, m], ueejam.channel.inverse_gain_of_rho(name, gap**2, s.H), rtol=1e-12)
+    # with no radius, the inverse gain at the listed positions
+    s0 = s.replace(jammer_radius=(0.0, 0.0))
+    np.testing.assert_array_equal(model.jammer_distance_sq(s0, q, True), model.inverse_gain(s0, q, s0.jammer_array))
+
+
+def largest_d(b, rho_l: float) -> float:
+    """The largest inverse gain d that (23) allows: the largest x with b(x) <= rho_l (-inf if none)."""
+    assert b.side == "above"  # psi <= rho_f + slope dx + c/2 dx^2
+    rho_f, slope, c, x_f = (float(np.ravel(f)[0]) for f in (b.rho_f, b.slope, b.c, b.x_f))
+    if slope <= 0:  # pinned right above the worst point: d <= x_f, if rho_l >= rho_f
+        return x_f if rho_l >= rho_f else -np.inf
+    disc = slope**2 + 2 * c * (rho_l - rho_f)
+    if disc < 0:
+        return -np.inf
+    return x_f + 2 * (rho_l - rho_f) / (slope + np.sqrt(disc))  # the root of rho_f + s dx + c/2 dx^2 = rho_l
+
+
+def robust_jammer_bound(name, H, node, r, q_f):
+    """The pieces of (23) for one jammer in a disk around ``node``: psi's upper bound at the worst point, and rho^l."""
+    s = ueejam.paper_case(4, H=H, channel=name, jammers=(node,), jammer_radius=r, P_m=0.1)
+    disks = ueejam.bounds.uncertainty_set(s)
+    rho_f = disks.rho(q_f, s.jammer_array)[:, 0]
+    b = ueejam.bounds.psi_bound(s, s.jammer_array[0], rho_f, "above")
+    return (
+        s,
+        disks,
+        b,
+        lambda q: float(disks.rho_lower_bound(np.atleast_2d(q), np.atleast_2d(q_f), s.jammer_array)[0, 0]),
+    )
+
+
+def in_flight_area(s, node, u, phi):
+    """A point of the flight area seen from ``node``: at u times its farthest distance, angle phi."""
+    reach = np.sqrt(ueejam.bounds.flight_rho_max(s, node))
+    return np.asarray(node) + u * reach * np.array([np.cos(phi), np.sin(phi)])
+
+
+unit = st.floats(0.0, 1.0)
+angle = st.floats(0.0, 2 * np.pi)
+
+
+@settings(max_examples=150, deadline=None)
+@given(
+    name=st.sampled_from(CHANNELS),
+    H=st.floats(50.0, 300.0),
+    node=st.tuples(st.floats(-1000.0, 1000.0), st.floats(-500.0, 1500.0)),
+    r=st.floats(0.0, 400.0),
+    f=st.tuples(unit, angle),
+    pts=st.lists(st.tuples(unit, angle), min_size=10, max_size=10),
+    near=st.booleans(),
+)
+def test_robust_los_jammer_bound_restricts_the_truth_over_the_flight_area(name, H, node, r, f, pts, near):
+    """(23) with a disk under any channel: every d it allows is at most D(((||q - q_m|| - r)^+)^2).
+
+    psi(d) <= U(d) <= rho^l(q) <= rho(q): the channel's upper bound of psi at the worst point and the
+    disk's tangent of its convex worst-case squared distance. Points are drawn over the whole flight
+    area (or, with ``near``, within 1.5 km of the jammer, where the LoS/NLoS curvature is).
+    """
+    s0 = ueejam.paper_case(4, H=H, channel=name)
+    scale = min(1.0, 1500.0 / np.sqrt(ueejam.bounds.flight_rho_max(s0, node))) if near else 1.0
+    q_f = in_flight_area(s0, node, scale * f[0], f[1])[None, :]
+    s, disks, b, rho_l = robust_jammer_bound(name, H, node, r, q_f)
+    for u, phi in pts:
+        q = in_flight_area(s, node, scale * u, phi)
+        truth = float(model.jammer_distance_sq(s, q[None, :], worst_case=True)[0, 0])
+        assert largest_d(b, rho_l(q)) <= truth * (1 + 1e-9)
+
+
+@settings(max_examples=150, deadline=None)
+@given(
+    name=st.sampled_from(CHANNELS),
+    H=st.floats(50.0, 300.0),
+    node=st.tuples(st.floats(-1000.0, 1000.0), st.floats(-500.0, 1500.0)),
+    r=st.floats(0.0, 400.0),
+    u=st.floats(0.0, 0.6),
+    phi=angle,
+)
+def test_robust_los_jammer_bound_is_tight_and_gradient_matched_at_the_expansion_point(name, H, node, r, u, phi):
+    s0 = ueejam.paper_case(4, H=H, channel=name)
+    q_f = in_flight_area(s0, node, u, phi)
+    s, disks, b, rho_l = robust_jammer_bound(name, H, node, r, q_f[None, :])
+    D_wc = lambda q: float(model.jammer_distance_sq(s, np.atleast_2d(q), worst_case=True)[0, 0])  # noqa: E731
+    assert largest_d(b, rho_l(q_f)) == pytest.approx(D_wc(q_f), rel=1e-9)
+    gap = np.linalg.norm(q_f - s.jammer_array[0]) - r
+    if gap < 5.0:  # inside the disk, on its edge, or by the node's cusp: no gradient to match
+        return
+    h = 1e-3
+    for e in np.eye(2):
+        slope = (largest_d(b, rho_l(q_f + h * e)) - largest_d(b, rho_l(q_f - h * e))) / (2 * h)
+        numeric = (D_wc(q_f + h * e) - D_wc(q_f - h * e)) / (2 * h)
+        assert slope == pytest.approx(numeric, rel=1e-4, abs=1e-6 * D_wc(q_f) / gap)
+
+
+@pytest.mark.parametrize("name", ["al-hourani-urban", "al-hourani-highrise"])
+def test_robust_los_subproblem_is_tight_at_the_point_and_restricts_the_truth(small_two_jammers, name):
+    s = small_two_jammers.replace(channel=name, jammer_radius=(80.0, 150.0))
+    t = ueejam.straight_line(s)
+    point = ExpansionPoint.at(s, t.q, t.v)
+    np.testing.assert_array_equal(point.d, model.jammer_distance_sq(s, t.q, worst_case=True))
+    sp = build(s, point, "ee")
+    var = sp.variables
+    var["q"].value, var["l"].value, var["i"].value = t.q / 100.0, np.ones(s.N), np.ones(s.N)
+    var["delta"].value = np.ones((s.N, s.M))
+    for label in ("(13)", "(19)", "(23)"):
+        for c in sp.constraints[label]:
+            assert np.max(np.abs(c.violation())) < 1e-7, label  # tight at the expansion point
+    start = ueejam.evaluate_worst_case(s, t.q, t.v, t.a).energy_efficiency
+    sol = sp.solve(start)
+    assert sol.objective >= -1e-6 * start
+    assert np.all(sol.d <= model.jammer_distance_sq(s, sol.q, worst_case=True) * (1 + 1e-6))
+    after = ueejam.evaluate_worst_case(s, sol.q, sol.v, sol.a).energy_efficiency
+    assert after >= sol.numerator / sol.denominator * (1 - 1e-9) >= start * (1 - 1e-9)
+
+
+@pytest.fixture(scope="module")
+def urban_designs():
+    """Max EE under the urban channel with both jammers in 80 m disks (T = 40 s, dt = 2 s): robust and not."""
+    s = Scenario(T=40.0, dt=2.0, jammers=((0.0, 0.0), (200.0, 800.0)), channel="al-hourani-urban", jammer_radius=80.0)
+    return s, ueejam.solve(s, "max-ee"), ueejam.solve(s, "max-ee", robust=False)
+
+
+def test_robust_los_design_solves_and_no_sampled_placement_is_below_its_worst_case(urban_designs):
+    from ueejam.robust import placement_efficiency, sample_placements
+
+    s, robust, paper = urban_designs
+    assert robust.options.robust and robust.metrics.max_residual < 1e-6
+    worst = {
+        k: ueejam.evaluate_worst_case(s, x.q, x.v, x.a).energy_efficiency for k, x in (("r", robust), ("p", paper))
+    }
+    assert worst["r"] > worst["p"]  # designed for the worst case, it does better there
+    fine = [it.true_objective for it in robust.history if it.dt == s.dt]
+    assert all(b >= a * (1 - 1e-9) for a, b in zip(fine, fine[1:]))  # the climb in the worst-case EE
+    ee = placement_efficiency(s, robust.q, robust.v, robust.a, sample_placements(s, 2000, seed=0))
+    assert np.all(ee >= worst["r"])  # the Monte Carlo check: no placement below the design's own worst case
+    assert worst["r"] < robust.metrics.energy_efficiency  # the listed positions are one placement
