@@ -355,15 +355,25 @@ def test_the_worst_point_of_a_disk_is_the_nearest_under_every_channel(name):
 
 
 def largest_d(b, rho_l: float) -> float:
-    """The largest inverse gain d that (23) allows: the largest x with b(x) <= rho_l (-inf if none)."""
-    assert b.side == "above"  # psi <= rho_f + slope dx + c/2 dx^2
-    rho_f, slope, c, x_f = (float(np.ravel(f)[0]) for f in (b.rho_f, b.slope, b.c, b.x_f))
-    if slope <= 0:  # pinned right above the worst point: d <= x_f, if rho_l >= rho_f
-        return x_f if rho_l >= rho_f else -np.inf
-    disc = slope**2 + 2 * c * (rho_l - rho_f)
-    if disc < 0:
-        return -np.inf
-    return x_f + 2 * (rho_l - rho_f) / (slope + np.sqrt(disc))  # the root of rho_f + s dx + c/2 dx^2 = rho_l
+    """The largest inverse gain d that (23) allows at one expansion point, checked against the bound itself."""
+    d = float(b.max_inverse_gain(rho_l)[0])
+    if np.isfinite(d) and not b.pinned[0]:
+        assert float(b(d)[0]) == pytest.approx(rho_l, rel=1e-9, abs=1e-9 * float(b.x_f[0]))  # on the bound
+        assert float(b(d + 1e-6 * abs(d) + 1e-6)[0]) > rho_l  # and the largest such d
+    return d
+
+
+def test_max_inverse_gain_above_a_worst_point_and_for_the_source():
+    s = ueejam.paper_case(3, channel="al-hourani-urban")
+    b = ueejam.bounds.psi_bound(s, (0.0, 0.0), np.array([0.0, 4e4]), "above")  # right above, and 200 m away
+    x_0 = float(ueejam.channel.inverse_gain_of_rho(s.channel, 0.0, s.H))
+    d = b.max_inverse_gain(np.array([0.0, 4e4]))
+    assert b.pinned.tolist() == [True, False] and d[0] == x_0 and d[1] == pytest.approx(b.x_f[1], rel=1e-12)
+    assert b.max_inverse_gain(np.array([-1.0, 4e4]))[0] == -np.inf  # rho^l below rho_f: nothing allowed
+    with pytest.raises(
+        ValueError, match=r"max_inverse_gain is for a jammer's bound \(side='above'\), not side='below'"
+    ):
+        ueejam.bounds.psi_bound(s, (0.0, 0.0), np.array([4e4]), "below").max_inverse_gain(4e4)
 
 
 def robust_jammer_bound(name, H, node, r, q_f):
@@ -431,7 +441,9 @@ def test_robust_los_jammer_bound_is_tight_and_gradient_matched_at_the_expansion_
     q_f = in_flight_area(s0, node, u, phi)
     s, disks, b, rho_l = robust_jammer_bound(name, H, node, r, q_f[None, :])
     D_wc = lambda q: float(model.jammer_distance_sq(s, np.atleast_2d(q), worst_case=True)[0, 0])  # noqa: E731
-    assert largest_d(b, rho_l(q_f)) == pytest.approx(D_wc(q_f), rel=1e-9)
+    rho_f = float(b.rho_f[0])
+    assert rho_l(q_f) == pytest.approx(rho_f, abs=1e-9 * (rho_f + H**2))  # the tangent touches (up to rounding)
+    assert largest_d(b, rho_f) == pytest.approx(D_wc(q_f), rel=1e-9)  # and there (23) allows d_f = D(rho_f)
     gap = np.linalg.norm(q_f - s.jammer_array[0]) - r
     if gap < 5.0:  # inside the disk, on its edge, or by the node's cusp: no gradient to match
         return

@@ -241,6 +241,21 @@ class PsiBound:
         value = self.rho_f + self.slope * dx + 0.5 * self.c * dx**2
         return np.where(self.pinned & (dx > 0), np.inf, value)
 
+    def max_inverse_gain(self, rho) -> np.ndarray:
+        """The largest x with bound(x) <= rho (a jammer's, ``side="above"``): the most (23) allows (m^2).
+
+        ``rho`` is the lower bound of the squared horizontal distance that (23) puts on the
+        right (broadcast against the N expansion points); -inf where no x is allowed.
+        """
+        if self.side != "above":
+            raise ValueError(f"max_inverse_gain is for a jammer's bound (side='above'), not side={self.side!r}")
+        gap = np.asarray(rho, dtype=float) - self.rho_f
+        disc = self.slope**2 + 2 * self.c * gap
+        with np.errstate(invalid="ignore", divide="ignore"):  # the root of rho_f + s dx + c/2 dx^2 = rho
+            x = self.x_f + 2 * gap / (self.slope + np.sqrt(np.maximum(disc, 0.0)))
+        x = np.where(disc < 0, -np.inf, x)
+        return np.where(self.pinned, np.where(gap >= 0, self.x_f, -np.inf), x)
+
 
 def psi_bound(scenario: Scenario, point, rho_f: np.ndarray, side: str) -> PsiBound:
     """The surrogate of the module docstring for the ground ``point`` at squared horizontal distances rho_f."""
