@@ -290,6 +290,9 @@ def test_robust_chapter_and_the_claims_of_issue_11(executed):
     assert g["rb_mc_min_robust"] > g["rb_mc_min_paper"]
     assert g["rb_mc_min_robust"] >= g["rb_ex_static_min"] >= g["rb_mc_worst_robust"]  # exercise 2's ordering
     assert g["rb_ex_convex_violation"] <= 1e-6
+    # issue 24: disks under the urban LoS/NLoS channel (the notebook asserts the Monte Carlo check itself)
+    assert g["rb_los_nearest_gap"] >= -1e-12 and g["rb_los_bound_excess"] <= 1e-9
+    assert g["rb_los_margin_robust"] >= 0 and g["rb_los_worst_robust"] > g["rb_los_worst_paper"]
     assert len(images(nb)) >= 3 and all(im.std() > 0.01 for im in images(nb))
 
 
