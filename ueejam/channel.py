@@ -18,7 +18,9 @@ so D(rho) = (rho + H^2) / mu(rho), an increasing function of rho alone at a fixe
 (free space: mu = 1). The rate is eq. (8) with these gains.
 
 The first-order surrogates of (13) and (23) for these channels are in :mod:`ueejam.bounds`;
-this module holds the gains only (numpy).
+this module holds the gains only (numpy). A channel model is an object of :data:`CHANNELS`
+with ``inverse_gain(rho, H)``, increasing in rho, and ``psi_slope(rho, H)`` = 1 / D'(rho)
+(as :class:`Environment`); the surrogates need nothing else.
 """
 
 from __future__ import annotations
@@ -46,6 +48,26 @@ class Environment:
     def k_nlos(self) -> float:
         """10^(-eta_NLoS/10): the NLoS link's gain relative to free space."""
         return 10 ** (-self.eta_nlos_db / 10)
+
+    def los_probability(self, rho: np.ndarray, H: float) -> np.ndarray:
+        """P_LoS = 1 / (1 + a exp(-b (theta - a))), theta the elevation in degrees."""
+        return 1 / (1 + self.a * np.exp(-self.b * (elevation_deg(rho, H) - self.a)))
+
+    def gain_factor(self, rho: np.ndarray, H: float) -> np.ndarray:
+        """mu = P_LoS k_LoS + (1 - P_LoS) k_NLoS: the mean gain relative to free space."""
+        return self.k_nlos + (self.k_los - self.k_nlos) * self.los_probability(rho, H)
+
+    def inverse_gain(self, rho: np.ndarray, H: float) -> np.ndarray:
+        """D(rho) = (rho + H^2) / mu(rho), m^2: increasing in rho (what :mod:`ueejam.bounds` needs)."""
+        return (rho + H**2) / self.gain_factor(rho, H)
+
+    def psi_slope(self, rho: np.ndarray, H: float) -> np.ndarray:
+        """psi'(D(rho)) = 1 / D'(rho), finite everywhere (0 right above the node), see :func:`psi_slope`."""
+        p = self.los_probability(rho, H)
+        mu = self.k_nlos + (self.k_los - self.k_nlos) * p
+        C = (self.k_los - self.k_nlos) * self.b * p * (1 - p) * np.degrees(1.0) * H / (2 * mu**2)
+        r = np.sqrt(rho)
+        return r / (r / mu + C)
 
 
 #: The channels a Scenario may name. None is free space (the paper's beta0 / d^2). The
@@ -77,26 +99,21 @@ def los_probability(channel: str, rho, H: float) -> np.ndarray:
     """P_LoS = 1 / (1 + a exp(-b (theta - a))), theta the elevation in degrees (1 in free space)."""
     env = environment(channel)
     rho = np.asarray(rho, dtype=float)
-    if env is None:
-        return np.ones_like(rho)
-    return 1 / (1 + env.a * np.exp(-env.b * (elevation_deg(rho, H) - env.a)))
+    return np.ones_like(rho) if env is None else env.los_probability(rho, H)
 
 
 def gain_factor(channel: str, rho, H: float) -> np.ndarray:
     """mu = P_LoS k_LoS + (1 - P_LoS) k_NLoS: the mean gain relative to free space (1 in free space)."""
     env = environment(channel)
-    if env is None:
-        return np.ones_like(np.asarray(rho, dtype=float))
-    p = los_probability(channel, rho, H)
-    return env.k_nlos + (env.k_los - env.k_nlos) * p
+    rho = np.asarray(rho, dtype=float)
+    return np.ones_like(rho) if env is None else env.gain_factor(rho, H)
 
 
 def inverse_gain_of_rho(channel: str, rho, H: float) -> np.ndarray:
     """D(rho) = (rho + H^2) / mu(rho) = beta0 / g, in m^2 (free space: rho + H^2)."""
+    env = environment(channel)
     rho = np.asarray(rho, dtype=float)
-    if environment(channel) is None:
-        return rho + H**2
-    return (rho + H**2) / gain_factor(channel, rho, H)
+    return rho + H**2 if env is None else env.inverse_gain(rho, H)
 
 
 def psi_slope(channel: str, rho, H: float) -> np.ndarray:
@@ -109,13 +126,7 @@ def psi_slope(channel: str, rho, H: float) -> np.ndarray:
     """
     env = environment(channel)
     rho = np.asarray(rho, dtype=float)
-    if env is None:
-        return np.ones_like(rho)
-    p = los_probability(channel, rho, H)
-    mu = env.k_nlos + (env.k_los - env.k_nlos) * p
-    C = (env.k_los - env.k_nlos) * env.b * p * (1 - p) * np.degrees(1.0) * H / (2 * mu**2)
-    r = np.sqrt(rho)
-    return r / (r / mu + C)
+    return np.ones_like(rho) if env is None else env.psi_slope(rho, H)
 
 
 def inverse_gain_slope(channel: str, rho, H: float) -> np.ndarray:
