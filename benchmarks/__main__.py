@@ -2,7 +2,8 @@
 
 - solver: Table I's 12 runs, our strategy against the straightforward one (:mod:`benchmarks.solver`)
 - explorer: the classroom explorer's re-solve after small changes
-- robust: a robust Max-EE solve (jammers within disks) against today's
+- robust: a robust Max-EE solve (jammers within disks) against today's; with --channel, under a LoS/NLoS channel
+  against free space
 - channel: a LoS/NLoS Max-EE solve of a Table I case against the free-space one (:mod:`benchmarks.channel`)
 - classroom: a class of students in headless Chromium against a classroom server (:mod:`benchmarks.classroom`)
 
@@ -37,7 +38,7 @@ def _explorer(args) -> int:
 def _robust(args) -> int:
     from .solver import run_bench_robust
 
-    return run_bench_robust(case=args.case, radius=args.radius)
+    return run_bench_robust(case=args.case, radius=args.radius, channel=args.channel, dt=args.dt)
 
 
 def _channel(args) -> int:
@@ -121,6 +122,10 @@ def parser() -> argparse.ArgumentParser:
     p = sub.add_parser("robust", help="time a robust Max-EE solve (jammers in disks) against today's")
     p.add_argument("--case", type=int, choices=tuple(PAPER_CASES), default=3, help="Table I case (default 3)")
     p.add_argument("--radius", type=float, default=100.0, help="radius of every jammer's disk in m (default 100)")
+    p.add_argument(
+        "--channel", default=None, help="a LoS/NLoS channel: the robust design under it against free space's"
+    )
+    p.add_argument("--dt", type=float, default=None, help="slot length in s (default: the case's)")
     p.set_defaults(func=_robust)
 
     p = sub.add_parser("channel", help="time a LoS/NLoS Max-EE solve against the free-space one")

@@ -31,6 +31,7 @@ import cvxpy as cp
 
 from ueejam import model
 from ueejam.algorithms import ALGORITHMS, solve_with
+from ueejam.channel import CHANNELS, FREE_SPACE, environment
 from ueejam.classroom.explorer import LIVE_DT, Explorer
 from ueejam.initial import straight_line
 from ueejam.options import SolveOptions
@@ -268,37 +269,49 @@ def _explorer_changes(ex: Explorer) -> list[tuple[str, Callable[[], Any]]]:
     ]
 
 
-def run_bench_robust(case: int = 3, radius: float = 100.0) -> int:
+def run_bench_robust(case: int = 3, radius: float = 100.0, channel: str | None = None, dt: float | None = None) -> int:
     """``python -m benchmarks robust``: a robust Max-EE solve against today's, side by side; returns 0.
 
     Both are full :func:`ueejam.solve` calls with the default options (benchmarks and the
     guarantee included, no result cache), after a short warm-up solve: today's Max EE on
     Table I's case, and the robust design with every jammer somewhere in a disk of
     ``radius`` m. Each design is scored at the listed positions and in the worst case of
-    the disks.
+    the disks. With a LoS/NLoS ``channel`` the two rows are the robust design in free space
+    and the robust design under ``channel`` (each scored under its own channel). ``dt``
+    replaces the case's slot length (s).
     """
-    robust = paper_case(case, jammer_radius=radius)
+    if channel is not None and environment(channel) is None:
+        raise ValueError(
+            f"channel must be a LoS/NLoS channel, one of "
+            f"{', '.join(repr(c) for c in CHANNELS if c != FREE_SPACE)}; got {channel!r}"
+        )
+    slots = {} if dt is None else {"dt": dt}
+    robust = paper_case(case, jammer_radius=radius, **slots)
     solve_with(
         paper_case(1, T=40.0, dt=1.0), "max-ee", SolveOptions(guarantee=False)
     )  # warm-up: imports, first compile
-    runs = {}
-    for label, scenario in (
-        ("today's Max EE (r = 0)", paper_case(case)),
-        (f"robust Max EE (r = {radius:g} m)", robust),
-    ):
-        runs[label] = solve_with(scenario, "max-ee", SolveOptions())
+    if channel is None:
+        rows = (("today's Max EE (r = 0)", paper_case(case, **slots)), (f"robust Max EE (r = {radius:g} m)", robust))
+    else:
+        rows = (
+            (f"robust, {FREE_SPACE}", robust),
+            (f"robust, {channel}", paper_case(case, jammer_radius=radius, channel=channel, **slots)),
+        )
+    runs = {label: (scenario, solve_with(scenario, "max-ee", SolveOptions())) for label, scenario in rows}
     print(f"Table I case {case}, dt = {robust.dt:g} s (N = {robust.N}, M = {robust.M}), on {os.cpu_count()} cores\n")
     worst_head = f"EE worst (r = {radius:g} m)"
-    head = f"{'design':<28} | {'wall':>7} {'solves':>6} {'solver':>7} | {'EE listed':>9} {worst_head:>22}"
+    head = f"{'design':<34} | {'wall':>7} {'solves':>6} {'solver':>7} | {'EE listed':>9} {worst_head:>22}"
     print(head)
     print("-" * len(head))
-    for label, sol in runs.items():
-        worst = model.evaluate_worst_case(robust, sol.q, sol.v, sol.a).energy_efficiency
+    for label, (scenario, sol) in runs.items():
+        judged = robust if channel is None else scenario  # today's design is judged in the disks too
+        worst = model.evaluate_worst_case(judged, sol.q, sol.v, sol.a).energy_efficiency
         print(
-            f"{label:<28} | {sol.wall_time:>6.1f}s {sol.total_solves:>6} {sol.total_solver_time:>6.1f}s "
+            f"{label:<34} | {sol.wall_time:>6.1f}s {sol.total_solves:>6} {sol.total_solver_time:>6.1f}s "
             f"| {sol.metrics.energy_efficiency:>9.3f} {worst:>22.3f}"
         )
-    today, rob = runs.values()
-    ratio = rob.wall_time / today.wall_time
-    print(f"\nrobust / today's wall time: {ratio:.2f}x")
+    (_, first), (_, second) = runs.values()
+    ratio = second.wall_time / first.wall_time
+    names = ("robust", "today") if channel is None else (channel, FREE_SPACE)
+    print(f"\n{names[0]} / {names[1]}'s wall time: {ratio:.2f}x")
     return 0
