@@ -379,12 +379,12 @@ class FreeSpaceTerms:
         """(13) ||q[n] - q_s||^2 + H^2 <= P_s beta0 L_f[n] l[n], on the scaled variables (q in ell, L = L_f l)."""
         s = scenario
         dist_s = cp.sum(cp.square(q - np.array(s.source)[None, :] / ell), axis=1) + (s.H / ell) ** 2
-        return [cp.multiply(dist_s, ell**2 / (s.P_s * s.beta0 * point.L)) <= l]
+        return [cp.multiply(dist_s, ell**2 / (s.P_s * s.beta0 * point.L)) <= l]  # (13)
 
     def jammer(self, scenario: Scenario, point, rho_f: np.ndarray, rho_l, delta, ell: float) -> list:
         """(23) d_f delta <= rho^l_m(q) + H^2, all over ell^2 (d_m = d_f delta, rho^l_m in ell^2)."""
         h_sq = (scenario.H / ell) ** 2 if self.bound_height else 0.0
-        return [cp.multiply(point.d / ell**2, delta) <= rho_l + h_sq]
+        return [cp.multiply(point.d / ell**2, delta) <= rho_l + h_sq]  # (23) with (22) + H^2
 
 
 @dataclass(frozen=True)

@@ -54,12 +54,9 @@ def worst_case_distance_sq(q: np.ndarray, points: np.ndarray, radius: np.ndarray
     ((||q[n] - q_k|| - r_k)^+)^2 + H^2: the disk of radius r_k around q_k (a jammer's
     position error, beyond the paper). A radius of 0 gives :func:`distance_sq` exactly.
     """
-    q = np.asarray(q, dtype=float).reshape(-1, 2)
     points = np.asarray(points, dtype=float).reshape(-1, 2)
     radius = np.broadcast_to(np.asarray(radius, dtype=float), (points.shape[0],))
-    rho_sq = np.sum((q[:, None, :] - points[None, :, :]) ** 2, axis=-1)
-    gap = np.maximum(np.sqrt(rho_sq) - radius[None, :], 0.0)
-    return np.where(radius[None, :] == 0, rho_sq, gap**2) + H**2
+    return bounds.Disks(radius).rho(q, points) + H**2
 
 
 def jammer_distance_sq(scenario: Scenario, q: np.ndarray, worst_case: bool = False) -> np.ndarray:
