@@ -335,7 +335,7 @@ class KnownPositions:
         return np.sum((q[:, None, :] - q_m[None, :, :]) ** 2, axis=-1)
 
     def rho_lower_bound(self, q, q_f: np.ndarray, q_m: np.ndarray, unit: float = 1.0):
-        """The tangent of rho_m at q_f: eq. (22) without H^2, in ``unit``^2 for q, q_f, q_m in ``unit``."""
+        """The tangent of rho_m at q_f: eq. (22) without H^2, in squared ``unit`` for q, q_f, q_m in ``unit``."""
         return distance_sq_lower_bound(q, q_f, q_m, 0.0)
 
 
@@ -356,7 +356,7 @@ class Disks:
         return np.where(self.radii[None, :] == 0, rho_sq, gap**2)
 
     def rho_lower_bound(self, q, q_f: np.ndarray, q_m: np.ndarray, unit: float = 1.0):
-        """The tangent of rho_m at q_f (:func:`worst_case_distance_sq_lower_bound` without H^2), in ``unit``^2."""
+        """The tangent of rho_m at q_f (:func:`worst_case_distance_sq_lower_bound` without H^2), in squared ``unit``."""
         return worst_case_distance_sq_lower_bound(q, q_f, q_m, 0.0, self.radii / unit)
 
 
