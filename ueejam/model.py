@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import aircraft, channel
+from . import aircraft, bounds, channel
 from .scenario import Scenario
 
 
@@ -54,25 +54,23 @@ def worst_case_distance_sq(q: np.ndarray, points: np.ndarray, radius: np.ndarray
     ((||q[n] - q_k|| - r_k)^+)^2 + H^2: the disk of radius r_k around q_k (a jammer's
     position error, beyond the paper). A radius of 0 gives :func:`distance_sq` exactly.
     """
-    q = np.asarray(q, dtype=float).reshape(-1, 2)
     points = np.asarray(points, dtype=float).reshape(-1, 2)
     radius = np.broadcast_to(np.asarray(radius, dtype=float), (points.shape[0],))
-    rho_sq = np.sum((q[:, None, :] - points[None, :, :]) ** 2, axis=-1)
-    gap = np.maximum(np.sqrt(rho_sq) - radius[None, :], 0.0)
-    return np.where(radius[None, :] == 0, rho_sq, gap**2) + H**2
+    return bounds.Disks(radius).rho(q, points) + H**2
 
 
 def jammer_distance_sq(scenario: Scenario, q: np.ndarray, worst_case: bool = False) -> np.ndarray:
-    """Squared distances UAV-jammer (m^2), shape (N, M): at the listed positions, or the worst case.
+    """Inverse gains beta0 / g_mu[n] of the jammers (m^2), shape (N, M): at the listed positions, or the worst case.
 
-    With ``worst_case`` each jammer sits at the point of its disk (radius
-    ``scenario.jammer_radii``) nearest the UAV, in every slot.
+    The channel's D (:mod:`ueejam.channel`; the squared 3-D distance in free space) of the
+    squared horizontal distance to each jammer. With ``worst_case`` each jammer sits at
+    the point of its disk (radius ``scenario.jammer_radii``) nearest the UAV, in every
+    slot: D(((||q - q_m|| - r_m)^+)^2), the least gain's inverse, as D increases with the
+    distance (:func:`ueejam.bounds.uncertainty_set`).
     """
-    if scenario.channel != channel.FREE_SPACE:  # LoS/NLoS: the inverse gain beta0 / g (no radii, see Scenario)
-        return inverse_gain(scenario, q, scenario.jammer_array)
-    if worst_case:
-        return worst_case_distance_sq(q, scenario.jammer_array, scenario.jammer_radii, scenario.H)
-    return distance_sq(q, scenario.jammer_array, scenario.H)
+    jammers = bounds.uncertainty_set(scenario) if worst_case else bounds.KnownPositions()
+    rho = jammers.rho(q, scenario.jammer_array)
+    return channel.inverse_gain_of_rho(scenario.channel, rho, scenario.H)
 
 
 def jamming_plus_noise(scenario: Scenario, d: np.ndarray) -> np.ndarray:
