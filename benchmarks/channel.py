@@ -35,8 +35,8 @@ def compare(case: int, channel: str, free=None) -> dict:
     return dict(
         case=case,
         channel=channel,
-        ee_channel=sol.metrics.energy_efficiency,
-        ee_free_under_channel=under.energy_efficiency,
+        ee_channel=sol.metrics.table1_energy_efficiency,
+        ee_free_under_channel=under.table1_energy_efficiency,
         feasible=max(sol.metrics.max_residual, under.max_residual) <= 1e-6,
     )
 
@@ -55,7 +55,7 @@ def run_bench_channel(case: int = 4, channel: str = DEFAULT_CHANNEL, every: bool
     for name, sol, wall in ((FREE_SPACE, free, t_free), (channel, los, t_los)):
         print(
             f"{name:<24} {wall:>9.1f} {sol.total_solves:>7} {sol.total_solver_time:>11.1f} "
-            f"{sol.metrics.energy_efficiency:>12.4f} {sol.converged!s:>10}"
+            f"{sol.metrics.table1_energy_efficiency:>12.4f} {sol.converged!s:>10}"
         )
     ratio = t_los / t_free
     ok = ratio <= 3.0

@@ -60,7 +60,7 @@ def _one_subproblem(case: int = 4) -> dict:
     t0 = time.perf_counter()
     sp = build(s, ExpansionPoint.at(s, t.q, t.v), "ee")
     t_build = time.perf_counter() - t0
-    sp.lam.value = model.evaluate(s, t.q, t.v, t.a).energy_efficiency
+    sp.lam.value = model.evaluate(s, t.q, t.v, t.a).table1_energy_efficiency
     t0 = time.perf_counter()
     sp.problem.get_problem_data(cp.CLARABEL)
     t_compile = time.perf_counter() - t0
@@ -137,7 +137,7 @@ def _print_runs(tasks, ours: dict, plain: dict) -> tuple[dict, float]:
     for task in tasks:
         key = (task.algorithm, task.params["case"])
         o, p = ours[key], plain[key]
-        diff = o.metrics.energy_efficiency / p.metrics.energy_efficiency - 1
+        diff = o.metrics.table1_energy_efficiency / p.metrics.table1_energy_efficiency - 1
         worst = min(worst, diff)
         shared = computation(task) in seen
         seen.add(computation(task))
@@ -148,8 +148,8 @@ def _print_runs(tasks, ours: dict, plain: dict) -> tuple[dict, float]:
             tot[name] += value
         print(
             f"{key[0]:<18}{key[1]:>5} | {mine[0]:>9.1f}s {mine[1]:>6} {mine[2]:>6.1f}s "
-            f"{o.metrics.energy_efficiency:>7.3f} | {p.wall_time:>10.1f}s {p.total_solves:>6} "
-            f"{p.total_solver_time:>6.1f}s {p.metrics.energy_efficiency:>7.3f} | {diff:>+7.2%}"
+            f"{o.metrics.table1_energy_efficiency:>7.3f} | {p.wall_time:>10.1f}s {p.total_solves:>6} "
+            f"{p.total_solver_time:>6.1f}s {p.metrics.table1_energy_efficiency:>7.3f} | {diff:>+7.2%}"
             + (" (shared)" if shared else "")
         )
     print("-" * len(head))
@@ -226,12 +226,12 @@ def bench_explorer(changes: int = 12, dt: float = LIVE_DT, T: float | None = Non
                 solve_s=t1 - t0,
                 render_s=t2 - t1,
                 ok=ok,
-                ee_kbit_per_j=ee.metrics.ee_kbit_per_j if ee else None,
+                energy_efficiency=ee.metrics.energy_efficiency if ee else None,
             )
         )
         say(
             f"{k + 1:>3}  {name:<22}{t1 - t0:>10.2f}{t2 - t1:>11.2f}  "
-            f"{ee.metrics.ee_kbit_per_j if ee else float('nan'):>18.4f}  {hows}"
+            f"{ee.metrics.energy_efficiency if ee else float('nan'):>18.4f}  {hows}"
         )
     median, worst = statistics.median(solve_s), max(solve_s)
     total = [a + b for a, b in zip(solve_s, render_s)]
@@ -293,10 +293,10 @@ def run_bench_robust(case: int = 3, radius: float = 100.0) -> int:
     print(head)
     print("-" * len(head))
     for label, sol in runs.items():
-        worst = model.evaluate_worst_case(robust, sol.q, sol.v, sol.a).energy_efficiency
+        worst = model.evaluate_worst_case(robust, sol.q, sol.v, sol.a).table1_energy_efficiency
         print(
             f"{label:<28} | {sol.wall_time:>6.1f}s {sol.total_solves:>6} {sol.total_solver_time:>6.1f}s "
-            f"| {sol.metrics.energy_efficiency:>9.3f} {worst:>22.3f}"
+            f"| {sol.metrics.table1_energy_efficiency:>9.3f} {worst:>22.3f}"
         )
     today, rob = runs.values()
     ratio = rob.wall_time / today.wall_time

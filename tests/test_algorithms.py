@@ -23,9 +23,9 @@ def test_solutions_satisfy_eqs_1_to_7(small_solutions, algorithm):
 
 
 def test_max_ee_is_no_worse_than_both_benchmarks(small_solutions):
-    ee = {alg: s.metrics.energy_efficiency for alg, s in small_solutions.items()}
+    ee = {alg: s.metrics.table1_energy_efficiency for alg, s in small_solutions.items()}
     assert ee["max-ee"] >= ee["max-ee-no-jamming"] and ee["max-ee"] >= ee["max-throughput"]
-    thr = {alg: s.metrics.sum_throughput_kbit for alg, s in small_solutions.items()}
+    thr = {alg: s.metrics.table1_throughput_kbit for alg, s in small_solutions.items()}
     assert thr["max-throughput"] >= max(thr.values()) * (1 - 1e-6)
 
 
@@ -35,7 +35,7 @@ def test_no_jamming_design_ignores_the_jammers_but_is_evaluated_with_them(small,
     other = ueejam.solve(small.replace(jammers=((400.0, 900.0),)), "max-ee-no-jamming")
     np.testing.assert_allclose(other.q, sol.q, atol=1e-9)  # same design: the jammers play no part
     assert other.metrics.energy_j == pytest.approx(sol.metrics.energy_j, rel=1e-12)
-    assert other.metrics.sum_throughput_kbit != pytest.approx(sol.metrics.sum_throughput_kbit, rel=1e-3)
+    assert other.metrics.table1_throughput_kbit != pytest.approx(sol.metrics.table1_throughput_kbit, rel=1e-3)
 
 
 @pytest.mark.parametrize("strategy", ueejam.STRATEGIES)
@@ -57,18 +57,18 @@ def test_algorithm1_runs_dinkelbach_to_eta(small):
         assert it.inner_iterations == len(it.F) >= 1
     merged = ueejam.solve(small, "max-ee", strategy="merged", start="straight", guarantee=False)
     assert all(it.inner_iterations == 1 for it in merged.history)
-    assert merged.metrics.energy_efficiency == pytest.approx(sol.metrics.energy_efficiency, rel=0.02)
+    assert merged.metrics.table1_energy_efficiency == pytest.approx(sol.metrics.table1_energy_efficiency, rel=0.02)
 
 
 def test_guarantee_beats_a_poor_start(small_two_jammers):
     s = small_two_jammers
     bench = [ueejam.solve(s, alg) for alg in ueejam.BENCHMARKS]
     sol = ueejam.solve(s, "max-ee", start="straight", max_outer=1, benchmarks=bench)
-    assert sol.metrics.energy_efficiency >= max(b.metrics.energy_efficiency for b in bench)
+    assert sol.metrics.table1_energy_efficiency >= max(b.metrics.table1_energy_efficiency for b in bench)
     labels = [c[0] for c in sol.candidates]
     assert any("solution" in lab for lab in labels), labels  # it ran from a benchmark trajectory
     unguarded = ueejam.solve(s, "max-ee", start="straight", max_outer=1, guarantee=False)
-    assert unguarded.metrics.energy_efficiency < sol.metrics.energy_efficiency
+    assert unguarded.metrics.table1_energy_efficiency < sol.metrics.table1_energy_efficiency
     assert not unguarded.converged  # stopped by max_outer, and says so
 
 
@@ -120,7 +120,7 @@ def test_unknown_algorithm_strategy_start_and_bad_options(small):
 def test_warm_start_from_a_solution(small, small_solutions):
     prev = small_solutions["max-ee"]
     again = ueejam.solve(small, "max-ee", start=prev, guarantee=False)
-    assert again.metrics.energy_efficiency >= prev.metrics.energy_efficiency * (1 - 1e-9)
+    assert again.metrics.table1_energy_efficiency >= prev.metrics.table1_energy_efficiency * (1 - 1e-9)
     assert again.solves <= 3
 
 
@@ -225,7 +225,7 @@ def test_the_expansion_point_is_feasible_for_25_with_F_zero(small_two_jammers, m
     _set_to_expansion_point(sp, t)
     violations = {label: max(float(np.max(c.violation())) for c in group) for label, group in sp.constraints.items()}
     assert max(violations.values()) < 1e-9, violations
-    ee = ueejam.evaluate(s, t.q, t.v, t.a).energy_efficiency
+    ee = ueejam.evaluate(s, t.q, t.v, t.a).table1_energy_efficiency
     sp.lam.value = ee
     assert sp.numerator.value / sp.denominator.value == pytest.approx(ee, rel=1e-9)
     assert sp.numerator.value - ee * sp.denominator.value == pytest.approx(0.0, abs=1e-9 * sp.numerator.value)

@@ -240,17 +240,15 @@ def test_table1_page_shows_our_numbers(executed, server):
         assert len(cells) == 2 * 12 * (2 + 3 * len(table1.COLUMNS) + 1), len(cells)
         for r in rows:
             for key, fmt in (
-                ("energy_efficiency_kbit_per_j", ".2f"),
+                ("table1_energy_efficiency", ".2f"),
                 ("energy_j", ".0f"),
-                ("sum_throughput_kbit", ".0f"),
+                ("table1_throughput_kbit", ".0f"),
             ):
                 assert f"{r[f'ours_{key}']:{fmt}}" in cells, (r["algorithm"], r["case"], key)
             assert f"{r[f'ours_{table1.PHYSICAL_EE}']:.3f}" in cells, (r["algorithm"], r["case"], "physical EE")
         assert "6.34" in cells and "175528" in cells  # the paper's, beside ours
         text = page.inner_text("article")
-        ee2 = next(
-            r["ours_energy_efficiency_kbit_per_j"] for r in rows if r["algorithm"] == "max-ee" and r["case"] == 2
-        )
+        ee2 = next(r["ours_table1_energy_efficiency"] for r in rows if r["algorithm"] == "max-ee" and r["case"] == 2)
         assert f"{ee2:.2f}" in text  # the prose quotes the computed value (glue)
 
 

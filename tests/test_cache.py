@@ -16,6 +16,27 @@ def _entry_files(directory):
     return sorted(p for p in directory.rglob("output.pkl"))
 
 
+def test_one_caching_policy_for_solve(tmp_path, small, monkeypatch):
+    monkeypatch.delenv("UEEJAM_CACHE_DIR", raising=False)
+    assert cache_mod.resolve_cache() is None  # no variable: no cache on disk
+    assert not ueejam.solve(small, "max-throughput").from_cache
+    monkeypatch.setenv("UEEJAM_CACHE_DIR", str(tmp_path / "env"))
+    first, again = (ueejam.solve(small, "max-throughput") for _ in range(2))  # the variable turns it on
+    assert (first.from_cache, again.from_cache) == (False, True)
+    np.testing.assert_array_equal(first.q, again.q)
+    assert ResultCache(tmp_path / "env").is_cached(small, "max-throughput")
+    assert not ueejam.solve(small, "max-throughput", cache=False).from_cache  # off for one call
+    calls = []
+    traced = ueejam.solve(small, "max-throughput", callback=lambda it, traj: calls.append(it))
+    assert not traced.from_cache and len(calls) == len(traced.history)  # a callback needs the run itself
+    other = ResultCache(tmp_path / "given")
+    assert not ueejam.solve(small, "max-throughput", cache=other).from_cache
+    assert ueejam.solve(small, "max-throughput", cache=tmp_path / "given").from_cache
+    assert cache_mod.resolve_cache(False) is None and cache_mod.resolve_cache(other) is other
+    with pytest.raises(ValueError, match=r"cache must be a ResultCache, a directory, True, False or None, got 3"):
+        ueejam.solve(small, "max-throughput", cache=3)
+
+
 def test_second_call_loads_the_same_solution(tmp_path, small):
     c = ResultCache(tmp_path)
     assert not c.is_cached(small, "max-throughput")
@@ -23,7 +44,7 @@ def test_second_call_loads_the_same_solution(tmp_path, small):
     assert c.is_cached(small, "max-throughput")
     again = c.solve(small, "max-throughput")
     np.testing.assert_array_equal(first.q, again.q)
-    assert again.metrics.energy_efficiency == first.metrics.energy_efficiency
+    assert again.metrics.table1_energy_efficiency == first.metrics.table1_energy_efficiency
     assert not c.is_cached(small, "max-throughput", mu=1e-4)  # options are part of the key
     assert c.is_cached(small, "max-throughput", eta=10, mu=1e-3, guarantee=True)  # ... in canonical form
 
@@ -96,7 +117,7 @@ def test_no_jamming_runs_share_one_design(tmp_path):
     b = c.solve(s3, "max-ee-no-jamming")
     assert b.scenario == s3 and a.scenario == s2
     assert b.metrics.energy_j == a.metrics.energy_j
-    assert b.metrics.sum_throughput_kbit < a.metrics.sum_throughput_kbit  # evaluated with its own jammers
+    assert b.metrics.table1_throughput_kbit < a.metrics.table1_throughput_kbit  # evaluated with its own jammers
 
 
 def test_no_jamming_design_does_not_depend_on_the_jammer_power():

@@ -137,12 +137,12 @@ def test_surrogates_are_tight_at_the_expansion_point_and_restrict_the_truth(smal
     for label in ("(13)", "(23)"):
         for c in sp.constraints[label]:
             assert np.max(np.abs(c.violation())) < 1e-7, label  # every surrogate holds with equality there
-    sol = sp.solve(ueejam.evaluate(s, t.q, t.v, t.a).energy_efficiency)
+    sol = sp.solve(ueejam.evaluate(s, t.q, t.v, t.a).table1_energy_efficiency)
     # the solution's slacks are feasible for the true constraints (13) and (20)
     assert np.all(sol.L * (1 + 1e-6) >= 1 / model.signal_power(s, sol.q))
     assert np.all(sol.d <= model.inverse_gain(s, sol.q, s.jammer_array) * (1 + 1e-6))
     m = ueejam.evaluate(s, sol.q, sol.v, sol.a)
-    assert sol.numerator <= m.sum_throughput_kbit * (1 + 1e-9)
+    assert sol.numerator <= m.table1_throughput_kbit * (1 + 1e-9)
 
 
 def test_the_general_surrogates_reduce_to_the_papers_in_free_space(small_two_jammers):
@@ -150,7 +150,7 @@ def test_the_general_surrogates_reduce_to_the_papers_in_free_space(small_two_jam
     s = small_two_jammers
     t = ueejam.straight_line(s)
     point = ExpansionPoint.at(s, t.q, t.v)
-    lam = ueejam.evaluate(s, t.q, t.v, t.a).energy_efficiency
+    lam = ueejam.evaluate(s, t.q, t.v, t.a).table1_energy_efficiency
     sp = build(s, point, "ee")
     ref = sp.solve(lam)
     var = sp.variables
@@ -176,7 +176,7 @@ def test_every_algorithm_works_climbs_and_keeps_the_guarantee(small, name):
     )
     for b in (*bench.values(), sol):
         assert b.metrics.max_residual < 1e-6 and b.scenario.channel == name
-    assert sol.metrics.energy_efficiency >= max(b.metrics.energy_efficiency for b in bench.values())
+    assert sol.metrics.table1_energy_efficiency >= max(b.metrics.table1_energy_efficiency for b in bench.values())
     runs = np.split(np.array([v for _, v in climbs]), [k for k, (i, _) in enumerate(climbs) if i == 1 and k])
     assert len(runs) >= 2
     for values in runs:  # the true EE never falls within one SCA run (each start, each stage)
@@ -189,5 +189,5 @@ def test_the_design_for_a_channel_beats_the_free_space_design_flown_in_it(small,
     own = ueejam.solve(s, "max-ee", guarantee=False)  # the SCA design alone, no benchmark runs
     free = small_solutions["max-ee"]  # designed for free space
     under = ueejam.evaluate(s, free.q, free.v, free.a)
-    assert own.metrics.energy_efficiency >= under.energy_efficiency
+    assert own.metrics.table1_energy_efficiency >= under.table1_energy_efficiency
     assert max(own.metrics.max_residual, under.max_residual) < 1e-6

@@ -247,7 +247,7 @@ def test_the_second_student_gets_the_first_ones_result_from_the_cache(classroom)
     assert b.update(), b.error
     assert a.shared.last == "solved" and b.shared.last == "cache"
     for alg in ueejam.ALGORITHMS:
-        assert b.results[alg].metrics.ee_kbit_per_j == a.results[alg].metrics.ee_kbit_per_j
+        assert b.results[alg].metrics.energy_efficiency == a.results[alg].metrics.energy_efficiency
         assert a.records[alg].how == b.records[alg].how == "cold"
         assert b.records[alg].shared and not a.records[alg].shared
     assert classroom.results.lookups() == dict(hits=1, misses=1, figures_reused=0, figures_drawn=0)
@@ -257,7 +257,7 @@ def test_the_second_student_gets_the_first_ones_result_from_the_cache(classroom)
     b.set(T=T + 10)
     assert b.update() and b.shared.last == "cache"
     assert b.records["max-ee"].how == "warm (resampled)" and b.records["max-ee"].shared
-    assert b.results["max-ee"].metrics.ee_kbit_per_j == a.results["max-ee"].metrics.ee_kbit_per_j
+    assert b.results["max-ee"].metrics.energy_efficiency == a.results["max-ee"].metrics.energy_efficiency
     names = {p.name for p in classroom.results.directory.iterdir()}
     assert all(n == "lookups.log" or (n.endswith(".pkl") and len(n) == 68) for n in names)
 
@@ -609,3 +609,6 @@ def test_the_generator_s_own_sessions_are_lowered_and_the_server_s_is_not():
         for p in (server, browser):
             p.kill()
             p.wait()
+
+
+# ueejam metric names: issue 26

@@ -37,7 +37,7 @@ def test_table1_reproduces_the_paper(tmp_path, shared_cache):
         assert traj["q"].shape == traj["v"].shape == traj["a"].shape == (N, 2)
         s = ueejam.paper_case(r["case"])
         m = ueejam.evaluate(s, traj["q"], traj["v"], traj["a"])
-        assert m.energy_efficiency == pytest.approx(r["ours_energy_efficiency_kbit_per_j"], rel=1e-12)
+        assert m.table1_energy_efficiency == pytest.approx(r["ours_table1_energy_efficiency"], rel=1e-12)
 
 
 def test_solve_a_scenario_file(tmp_path):
@@ -52,7 +52,7 @@ def test_solve_a_scenario_file(tmp_path):
     traj = np.load(out)
     s = ueejam.Scenario.from_file(scen)
     m = ueejam.evaluate(s, traj["q"], traj["v"], traj["a"])
-    assert f"{m.energy_efficiency:.6g}" in res.stdout
+    assert f"{m.table1_energy_efficiency:.6g}" in res.stdout
     assert m.max_residual < 1e-6
 
 
@@ -77,7 +77,7 @@ from ueejam.paper.table1 import run_table1, table1_rows
 sol = ueejam.solve(ueejam.Scenario(T=20.0, dt=2.0), "max-ee")
 rows = table1_rows(run_table1(jobs=1, progress=False, scenario_overrides=dict(T=20.0, dt=2.0)))
 assert main(["scenario", "1"]) == 0
-print("EE", sol.metrics.energy_efficiency, "rows", len(rows), "GUI", "ueejam.classroom.widgets" in sys.modules)
+print("EE", sol.metrics.table1_energy_efficiency, "rows", len(rows), "GUI", "ueejam.classroom.widgets" in sys.modules)
 """
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=tmp_path)
     assert res.returncode == 0, res.stdout + res.stderr

@@ -165,7 +165,7 @@ def test_explorer_in_chromium(voila_url, tmp_path):
 
         bench0 = [ueejam.solve(s0, alg) for alg in ("max-throughput", "max-ee-no-jamming")]
         cold0 = ueejam.solve(s0, "max-ee", benchmarks=bench0)
-        assert ee0 == pytest.approx(cold0.metrics.ee_kbit_per_j, rel=1e-6)
+        assert ee0 == pytest.approx(cold0.metrics.energy_efficiency, rel=1e-6)
         assert f"{ee0:.4f}" in page.inner_text(MAX_EE_ROW)
 
         set_slider_text(page, ".ueejam-T", T1)
@@ -181,8 +181,8 @@ def test_explorer_in_chromium(voila_url, tmp_path):
 
         bench1 = [ueejam.solve(s1, b.algorithm, start=ueejam.resample(b.trajectory, s0, s1)) for b in bench0]
         warm1 = ueejam.solve(s1, "max-ee", start=ueejam.resample(cold0.trajectory, s0, s1), benchmarks=bench1)
-        assert ee1 == pytest.approx(warm1.metrics.ee_kbit_per_j, rel=1e-6)
-        assert ee1 == pytest.approx(ueejam.solve(s1, "max-ee").metrics.ee_kbit_per_j, rel=0.02)
+        assert ee1 == pytest.approx(warm1.metrics.energy_efficiency, rel=1e-6)
+        assert ee1 == pytest.approx(ueejam.solve(s1, "max-ee").metrics.energy_efficiency, rel=0.02)
 
         # a jammer radius (beyond the paper): robust designs, the disks, the worst-case EE beside the EE
         set_slider_text(page, ".ueejam-jammer-radius", 100)
@@ -209,3 +209,6 @@ def test_explorer_in_chromium(voila_url, tmp_path):
     # the next visitor gets the kernel that voila pre-heated meanwhile (voila.json)
     with chromium_page(tmp_path, width=1024, height=768) as page:
         open_app(page, voila_url, "the next visitor, with a pre-heated kernel")
+
+
+# ueejam metric names: issue 26

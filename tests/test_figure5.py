@@ -49,7 +49,7 @@ def _rows(setup, ee_of, energy_of):
                     **p,
                     "algorithm": alg,
                     "status": "optimal",
-                    "energy_efficiency_kbit_per_j": ee_of(alg, p),
+                    "table1_energy_efficiency": ee_of(alg, p),
                     "energy_j": energy_of(alg, p),
                     "guarantee_changed": alg == "max-ee" and p["draw"] == 0,
                 }

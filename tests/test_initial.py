@@ -87,7 +87,7 @@ def test_loiter_is_feasible_and_circles_the_source(name, turn):
 def test_loiter_beats_the_straight_line_and_the_old_loop_on_case_1():
     s = ueejam.paper_case(1, dt=2.0)
     ee = {
-        name: ueejam.evaluate(s, t.q, t.v, t.a).energy_efficiency
+        name: ueejam.evaluate(s, t.q, t.v, t.a).table1_energy_efficiency
         for name, t in (
             ("loiter", initial.loiter(s)),
             ("over", initial.over_source(s)),
@@ -161,7 +161,7 @@ def test_auto_ranks_the_loiter_starts_first_for_max_ee(loiter_scenario):
     auto = ueejam.solve(s, "max-ee", guarantee=False)
     straight = ueejam.solve(s, "max-ee", start="straight", guarantee=False)
     assert auto.start.startswith("loiter")
-    assert auto.metrics.energy_efficiency > 1.02 * straight.metrics.energy_efficiency
+    assert auto.metrics.table1_energy_efficiency > 1.02 * straight.metrics.table1_energy_efficiency
     assert auto.converged
     assert [it.index for it in auto.history] == list(range(1, len(auto.history) + 1))  # one run, continued
     values = [it.true_objective for it in auto.history]
@@ -173,11 +173,14 @@ def test_auto_hovers_for_max_throughput_in_fewer_solves(loiter_scenario):
     auto = ueejam.solve(s, "max-throughput")
     over = ueejam.solve(s, "max-throughput", start="over-source")
     assert auto.start.startswith("hover")
-    assert auto.metrics.sum_throughput_kbit >= over.metrics.sum_throughput_kbit * (1 - 1e-3)
+    assert auto.metrics.table1_throughput_kbit >= over.metrics.table1_throughput_kbit * (1 - 1e-3)
     assert auto.solves < over.solves
 
 
 def test_auto_falls_back_where_no_loiter_fits():
     s = ueejam.Scenario(T=40.0, dt=1.0)  # too short to loiter: the straight line and the loop remain
     sol = ueejam.solve(s, "max-ee", guarantee=False)
-    assert sol.start in ("straight line", "over the source")
+    assert sol.start in ("straight", "over-source")  # the option's spelling
+    again = ueejam.solve(s, "max-ee", start=sol.start, guarantee=False)  # accepted back as a start
+    assert again.start == sol.start
+    assert again.metrics.energy_efficiency == pytest.approx(sol.metrics.energy_efficiency, rel=1e-6)

@@ -43,11 +43,11 @@ def test_evaluate_matches_a_hand_computation():
     R = 1e5 * np.log2(1 + sinr)
     E = 2 * (9.26e-4 * 1000 + 2250 / 10)
     np.testing.assert_allclose(m.rate_bps, R, rtol=1e-12)
-    assert m.sum_throughput_kbit == pytest.approx(R.sum() / 1e3, rel=1e-12)
-    assert m.throughput_bits == pytest.approx(R.sum(), rel=1e-12)
+    assert m.table1_throughput_kbit == pytest.approx(R.sum() / 1e3, rel=1e-12)
+    assert m.throughput_kbit == pytest.approx(R.sum() / 1e3, rel=1e-12)  # dt = 1 s
     assert m.energy_j == pytest.approx(E, rel=1e-12)
-    assert m.energy_efficiency == pytest.approx(R.sum() / 1e3 / E, rel=1e-12)
-    assert m.ee_kbit_per_j == pytest.approx(R.sum() / 1e3 / E, rel=1e-12)  # dt = 1 s
+    assert m.table1_energy_efficiency == pytest.approx(R.sum() / 1e3 / E, rel=1e-12)
+    assert m.energy_efficiency == pytest.approx(R.sum() / 1e3 / E, rel=1e-12)  # dt = 1 s
     assert m.average_speed == pytest.approx(10.0)
     assert m.max_residual == pytest.approx(0.0, abs=1e-15)
 
@@ -57,8 +57,37 @@ def test_table1_convention_is_physical_ee_over_dt():
         s = ueejam.paper_case(1, dt=dt)
         traj = ueejam.over_source(s)
         m = ueejam.evaluate(s, traj.q, traj.v, traj.a)
-        assert m.energy_efficiency == pytest.approx(m.ee_kbit_per_j / dt, rel=1e-12)
-        assert m.throughput_bits == pytest.approx(dt * 1e3 * m.sum_throughput_kbit, rel=1e-12)
+        assert m.table1_energy_efficiency == pytest.approx(m.energy_efficiency / dt, rel=1e-12)
+        assert m.throughput_kbit == pytest.approx(dt * m.table1_throughput_kbit, rel=1e-12)
+
+
+def flight_at(s: ueejam.Scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """One flight sampled at the slot ends of ``s``: half a circle of radius 500 m at constant speed."""
+    t = np.arange(1, s.N + 1) * s.dt
+    phi = np.pi * (1 - t / s.T)  # from the start (-500, 0) over (0, 500) to the end (500, 0)
+    w = np.pi / s.T
+    q = 500 * np.column_stack([np.cos(phi), np.sin(phi)])
+    v = 500 * w * np.column_stack([np.sin(phi), -np.cos(phi)])
+    a = -500 * w**2 * np.column_stack([np.cos(phi), np.sin(phi)])
+    return q, v, a
+
+
+def test_the_plain_ee_does_not_depend_on_the_slot_length():
+    # The same flight at dt = 1 s and 2 s: the physical EE agrees within the discretisation error of the
+    # slot sums (right Riemann sums of R and P over 150 s: 0.003 % here; we allow 0.5 %), while Table I's EE,
+    # which omits dt, halves.
+    m1, m2 = (ueejam.evaluate(s, *flight_at(s)) for s in (ueejam.paper_case(1, dt=dt) for dt in (1.0, 2.0)))
+    assert m2.energy_efficiency == pytest.approx(m1.energy_efficiency, rel=5e-3)
+    assert m2.throughput_kbit == pytest.approx(m1.throughput_kbit, rel=5e-3)
+    assert m2.energy_j == pytest.approx(m1.energy_j, rel=5e-3)
+    assert m2.table1_energy_efficiency == pytest.approx(m1.table1_energy_efficiency / 2, rel=5e-3)
+
+
+def test_summary_keys_are_the_metrics_names():
+    s = ueejam.paper_case(1, dt=2.0)
+    m = ueejam.evaluate(s, *flight_at(s))
+    assert m.summary() == {key: pytest.approx(getattr(m, key), rel=1e-15) for key in model.SUMMARY_KEYS}
+    assert set(model.SUMMARY_LABELS) == set(model.SUMMARY_KEYS)
 
 
 def test_delta_k_uses_the_first_and_last_velocity():

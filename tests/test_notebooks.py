@@ -174,31 +174,29 @@ def test_table1_matches_the_paper(executed):
     assert len(rows) == 12
     for r in rows:
         name = f"{r['algorithm']} case {r['case']}"
-        assert abs(r["reldiff_sum_throughput_kbit"]) <= 0.10, name
+        assert abs(r["reldiff_table1_throughput_kbit"]) <= 0.10, name
         assert abs(r["reldiff_energy_j"]) <= 0.20, name
-        assert abs(r["reldiff_average_speed_m_s"]) <= 0.15, name
+        assert abs(r["reldiff_average_speed"]) <= 0.15, name
         assert r["max_residual"] <= 1e-6, name
         if r["algorithm"] == "max-ee":
-            assert r["ours_energy_efficiency_kbit_per_j"] >= r["paper_energy_efficiency_kbit_per_j"], name
+            assert r["ours_table1_energy_efficiency"] >= r["paper_table1_energy_efficiency"], name
     by = {(r["algorithm"], r["case"]): r for r in rows}
     for k in (1, 2, 3, 4):
-        ee = [
-            by[(a, k)]["ours_energy_efficiency_kbit_per_j"] for a in ("max-ee", "max-ee-no-jamming", "max-throughput")
-        ]
+        ee = [by[(a, k)]["ours_table1_energy_efficiency"] for a in ("max-ee", "max-ee-no-jamming", "max-throughput")]
         assert ee[0] > ee[1] > ee[2]
     energies = [by[("max-ee-no-jamming", k)]["ours_energy_j"] for k in (2, 3, 4)]
     assert max(energies) - min(energies) <= 1e-9 * energies[0]
-    assert g["t1_max-ee_case2_energy_efficiency_kbit_per_j"] == pytest.approx(
-        by[("max-ee", 2)]["ours_energy_efficiency_kbit_per_j"]
+    assert g["t1_max-ee_case2_table1_energy_efficiency"] == pytest.approx(
+        by[("max-ee", 2)]["ours_table1_energy_efficiency"]
     )
     # two claims of Section IV, and Algorithm 1 as printed beside the default
     assert g["t1_thr_slower"] == "Yes" and g["t1_nj_neither"] == "Yes"
     assert g["t1_a1_beats_paper"] == "Yes" and g["t1_a1_order"] == "holds" and g["t1_a1_failures"] == 0
     assert g["t1_a1_default_worst"] >= -0.5  # every default run at least the printed run minus 0.5 %
     for k in (1, 2, 3, 4):
-        assert g[f"t1_a1_ee{k}"] >= by[("max-ee", k)]["paper_energy_efficiency_kbit_per_j"]
+        assert g[f"t1_a1_ee{k}"] >= by[("max-ee", k)]["paper_table1_energy_efficiency"]
     html = "".join(html_outputs(nb))
-    assert f"{by[('max-ee', 2)]['ours_energy_efficiency_kbit_per_j']:.2f}" in html and "6.34" in html
+    assert f"{by[('max-ee', 2)]['ours_table1_energy_efficiency']:.2f}" in html and "6.34" in html
     assert html.count('class="table1"') >= 2  # the default table and Algorithm 1's
 
 

@@ -117,11 +117,11 @@ def test_evaluate_worst_case(small_two_jammers):
     t = ueejam.straight_line(s)
     at_listed = ueejam.evaluate(s, t.q, t.v, t.a)
     zero = ueejam.evaluate_worst_case(s, t.q, t.v, t.a)
-    assert zero.energy_efficiency == at_listed.energy_efficiency  # r = 0: the paper's evaluation, exactly
+    assert zero.table1_energy_efficiency == at_listed.table1_energy_efficiency  # r = 0: the paper's evaluation, exactly
     robust = s.replace(jammer_radius=(50.0, 100.0))
     wc = ueejam.evaluate_worst_case(robust, t.q, t.v, t.a)
-    assert ueejam.evaluate(robust, t.q, t.v, t.a).energy_efficiency == at_listed.energy_efficiency
-    assert wc.energy_efficiency < at_listed.energy_efficiency and wc.energy_j == at_listed.energy_j
+    assert ueejam.evaluate(robust, t.q, t.v, t.a).table1_energy_efficiency == at_listed.table1_energy_efficiency
+    assert wc.table1_energy_efficiency < at_listed.table1_energy_efficiency and wc.energy_j == at_listed.energy_j
     # any placement in the disks does at least as well as the worst case, slot by slot
     rng = np.random.default_rng(2)
     for _ in range(20):
@@ -138,14 +138,14 @@ def test_robust_subproblem_keeps_the_climb_from_a_tight_point(small_two_jammers)
     t = ueejam.straight_line(s)
     point = ExpansionPoint.at(s, t.q, t.v)
     np.testing.assert_allclose(point.d, model.worst_case_distance_sq(t.q, s.jammer_array, s.jammer_radii, s.H))
-    start = ueejam.evaluate_worst_case(s, t.q, t.v, t.a).energy_efficiency
+    start = ueejam.evaluate_worst_case(s, t.q, t.v, t.a).table1_energy_efficiency
     sp = build(s, point, "ee")
     assert sp.problem.is_dcp() and "(23)" in sp.constraints
     sol = sp.solve(start)
     assert sol.objective >= -1e-6 * start  # the start is feasible with F = 0: the bounds are tight there
     ratio = sol.numerator / sol.denominator
     after = ueejam.evaluate_worst_case(s, sol.q, sol.v, sol.a)
-    assert ratio >= start * (1 - 1e-9) and after.energy_efficiency >= ratio * (1 - 1e-9)
+    assert ratio >= start * (1 - 1e-9) and after.table1_energy_efficiency >= ratio * (1 - 1e-9)
     assert after.max_residual < 1e-6
     # the slack d_m stays below the true worst-case distance (the bound is an under-estimator)
     wc = model.worst_case_distance_sq(sol.q, s.jammer_array, s.jammer_radii, s.H)
@@ -156,7 +156,7 @@ def test_radius_zero_subproblem_is_the_papers(small_two_jammers):
     """A vanishing radius takes the robust branch of (23) (c_f < 1) and gives the paper's subproblem."""
     s = small_two_jammers
     t = ueejam.straight_line(s)
-    lam = ueejam.evaluate(s, t.q, t.v, t.a).energy_efficiency
+    lam = ueejam.evaluate(s, t.q, t.v, t.a).table1_energy_efficiency
     paper = build(s, ExpansionPoint.at(s, t.q, t.v), "ee").solve(lam)
     tiny = s.replace(jammer_radius=1e-9)
     robust = build(tiny, ExpansionPoint.at(tiny, t.q, t.v), "ee").solve(lam)
@@ -188,7 +188,7 @@ def test_radius_per_jammer_round_trips_through_files(tmp_path):
     toml.write_text("T = 200.0\njammers = [[0, 0], [500, 500]]\njammer_radius = [100, 50.5]\n")
     assert Scenario.from_file(toml) == s
     assert Scenario.from_dict(s.to_dict()) == s
-    with pytest.raises(ValueError, match=r"give jammer_radius together with new jammers"):
+    with pytest.raises(ValueError, match=r"give jammer_radius together with the new jammers"):
         s.replace(jammers=[(0, 0)], P_m=0.1)
     assert s.without_jammers() == Scenario(T=200.0).without_jammers()  # one "no jamming" design whatever the radii
 
@@ -207,12 +207,14 @@ def designs(small_two_jammers):
 def test_robust_design_is_better_in_the_worst_case_and_never_below_the_robust_benchmarks(designs):
     s, bench, robust, paper = designs
     worst = {
-        name: ueejam.evaluate_worst_case(s, sol.q, sol.v, sol.a).energy_efficiency
+        name: ueejam.evaluate_worst_case(s, sol.q, sol.v, sol.a).table1_energy_efficiency
         for name, sol in (("robust", robust), ("paper", paper), *bench.items())
     }
     assert worst["robust"] > worst["paper"]
     assert worst["robust"] >= max(worst["max-throughput"], worst["max-ee-no-jamming"])  # the guarantee, worst case
-    assert paper.metrics.energy_efficiency >= robust.metrics.energy_efficiency * (1 - 1e-3)  # ~ no worse where listed
+    assert paper.metrics.table1_energy_efficiency >= robust.metrics.table1_energy_efficiency * (
+        1 - 1e-3
+    )  # ~ no worse where listed
     assert robust.scenario == paper.scenario == s and robust.options.robust and not paper.options.robust
     # the climb is monotone in the worst-case EE (the robust bounds are tight at every expansion point)
     fine = [it.true_objective for it in robust.history if it.dt == s.dt]
@@ -233,7 +235,7 @@ def test_paper_design_ignores_the_radii(designs, today):
 
 def test_a_vanishing_radius_gives_todays_design(small_two_jammers, today):
     tiny = ueejam.solve(small_two_jammers.replace(jammer_radius=1e-9), "max-ee")  # the robust branch of (23)
-    assert tiny.metrics.energy_efficiency == pytest.approx(today.metrics.energy_efficiency, rel=1e-6)
+    assert tiny.metrics.table1_energy_efficiency == pytest.approx(today.metrics.table1_energy_efficiency, rel=1e-6)
     np.testing.assert_allclose(tiny.q, today.q, atol=1e-2)
 
 
@@ -272,9 +274,9 @@ def test_monte_carlo_placements_lie_in_their_disks_and_match_evaluate(designs):
     for k in (0, 7):
         placed = s.replace(jammers=[tuple(p) for p in P[k]])
         assert ee[k] == pytest.approx(
-            ueejam.evaluate(placed, robust.q, robust.v, robust.a).energy_efficiency, rel=1e-12
+            ueejam.evaluate(placed, robust.q, robust.v, robust.a).table1_energy_efficiency, rel=1e-12
         )
-    assert np.all(ee >= ueejam.evaluate_worst_case(s, robust.q, robust.v, robust.a).energy_efficiency)
+    assert np.all(ee >= ueejam.evaluate_worst_case(s, robust.q, robust.v, robust.a).table1_energy_efficiency)
     with pytest.raises(ValueError, match=r"n must be an integer >= 1, got 0"):
         sample_placements(s, 0)
     with pytest.raises(ValueError, match=r"placements must have shape \(n, M, 2\) = \(n, 2, 2\), got \(3, 2\)"):
@@ -303,7 +305,7 @@ def test_cli_solve_reads_jammer_radius_from_the_scenario_file(tmp_path):
     )
     assert res.returncode == 0, res.stderr
     traj = np.load(out)
-    worst = ueejam.evaluate_worst_case(s, traj["q"], traj["v"], traj["a"]).energy_efficiency
+    worst = ueejam.evaluate_worst_case(s, traj["q"], traj["v"], traj["a"]).table1_energy_efficiency
     assert "EE, jammers at their worst" in res.stdout and f"{worst:.6g}" in res.stdout
     assert "radii 80 m; robust design" in res.stdout
 
@@ -324,5 +326,5 @@ def test_placement_efficiency_is_evaluate_at_each_placement_for_every_channel(ch
     t = ueejam.straight_line(s)
     P = np.array(placements, dtype=float)
     ee = placement_efficiency(s, t.q, t.v, t.a, P)
-    expected = [ueejam.evaluate(s.replace(jammers=p), t.q, t.v, t.a).energy_efficiency for p in P]
+    expected = [ueejam.evaluate(s.replace(jammers=p), t.q, t.v, t.a).table1_energy_efficiency for p in P]
     np.testing.assert_allclose(ee, expected, rtol=1e-12)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -128,8 +129,47 @@ def test_replace_validates():
     with pytest.raises(ValueError, match=r"T is too short"):
         Scenario().replace(T=1.0)
     s = Scenario(jammers=[(0, 0), (1, 1)], P_m=[0.1, 0.2])
-    with pytest.raises(ValueError, match=r"give P_m together with new jammers"):
+    with pytest.raises(
+        ValueError, match=r"P_m has one value per jammer \(2 values\) and the new jammers are 1: give P_m together"
+    ):
         s.replace(jammers=[(0, 0)])
+
+
+def test_replace_keeps_per_jammer_values_when_the_number_of_jammers_is_unchanged():
+    s = Scenario(jammers=[(0, 0), (1, 1)], P_m=[0.1, 0.2], jammer_radius=[10.0, 20.0])
+    moved = s.replace(jammers=[(5, 5), (300, 800)])
+    assert moved.jammers == ((5.0, 5.0), (300.0, 800.0))
+    assert moved.P_m == (0.1, 0.2) and moved.jammer_radius == (10.0, 20.0)
+    assert s.replace(jammers=[(0, 0)], P_m=0.3, jammer_radius=0.0).P_m == 0.3
+
+
+def test_one_jammer_without_the_outer_list_suggests_the_list():
+    with pytest.raises(
+        ValueError, match=r"got the single point \(0, 300\): for one jammer write jammers=\[\(0, 300\)\]"
+    ):
+        Scenario(jammers=(0, 300))
+
+
+@pytest.mark.parametrize(
+    ("changes", "message"),
+    [
+        (dict(H=0.12), r"H = 0.12 is far outside \[1, 20000\]: H is in metres: a height in km by mistake\?"),
+        (dict(P_m=20.0), r"P_m = 20 is far outside \[0, 10\]: P_m is in watts: a value in dBm by mistake\?"),
+        (dict(jammers=[(0, 0), (1, 1)], P_m=[0.1, 30.0]), r"P_m = 30 is far outside"),
+        (dict(P_s=20.0), r"P_s = 20 is far outside \[0, 10\]: P_s is in watts"),
+    ],
+)
+def test_values_far_outside_the_physical_range_warn(changes, message):
+    with pytest.warns(UserWarning, match=message):
+        s = Scenario(**changes)
+    assert s.H == changes.get("H", 100.0)  # a warning, not an error: the value is kept
+
+
+def test_the_paper_values_do_not_warn():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        for k in (1, 2, 3, 4):
+            paper_case(k)
 
 
 def test_public_api_names():

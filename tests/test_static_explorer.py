@@ -27,7 +27,7 @@ def test_each_grid_point_holds_the_solve_of_its_jammer(points, tmp_path):
     for p in points:
         assert p.scenario.jammers == (p.jammer,) and set(p.solutions) == set(ueejam.ALGORITHMS)
         ref = ueejam.solve(p.scenario, "max-throughput")
-        assert p.ee("max-throughput") == pytest.approx(ref.metrics.ee_kbit_per_j, rel=1e-9)
+        assert p.ee("max-throughput") == pytest.approx(ref.metrics.energy_efficiency, rel=1e-9)
     # the same design scores differently under another jammer: the grid re-evaluates it
     assert points[0].ee("max-ee-no-jamming") != points[1].ee("max-ee-no-jamming")
 
@@ -56,3 +56,6 @@ def test_bad_grids_are_refused_before_solving():
         static_explorer.solve_jammer_grid(base, [(0.0, 0.0), (1.0, 1.0)], algorithms=("fastest",))
     with pytest.raises(ValueError, match=r"0 \(x\) or 1 \(y\); got 2"):
         static_explorer.jammer_slider([], axis=2)
+
+
+# ueejam metric names: issue 26

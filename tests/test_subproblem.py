@@ -16,13 +16,13 @@ def solved(small):
     point = ExpansionPoint.at(small, t.q, t.v)
     m = ueejam.evaluate(small, t.q, t.v, t.a)
     sp = build(small, point, "ee")
-    return sp, sp.solve(m.energy_efficiency), m
+    return sp, sp.solve(m.table1_energy_efficiency), m
 
 
 def test_start_is_feasible_so_F_is_nonnegative_and_lambda_increases(solved):
     sp, sol, start_metrics = solved
-    assert sol.objective >= -1e-6 * start_metrics.sum_throughput_kbit
-    assert sol.numerator / sol.denominator >= start_metrics.energy_efficiency
+    assert sol.objective >= -1e-6 * start_metrics.table1_throughput_kbit
+    assert sol.numerator / sol.denominator >= start_metrics.table1_energy_efficiency
 
 
 def test_slacks_are_tight_at_the_solution(small, solved):
@@ -43,7 +43,7 @@ def test_slacks_are_tight_at_the_solution(small, solved):
 def test_numerator_bound_is_below_the_true_rate_and_energy_bound_above(small, solved):
     _, sol, _ = solved
     m = ueejam.evaluate(small, sol.q, sol.v, sol.a)
-    assert sol.numerator <= m.sum_throughput_kbit * (1 + 1e-9)
+    assert sol.numerator <= m.table1_throughput_kbit * (1 + 1e-9)
     assert sol.denominator >= m.energy_j * (1 - 1e-9)
 
 

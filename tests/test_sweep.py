@@ -10,6 +10,7 @@ import pytest
 
 import ueejam
 from ueejam.cache import ResultCache
+from ueejam.model import SUMMARY_KEYS
 from ueejam.sweeps import Task, computation, run_tasks
 
 
@@ -29,7 +30,7 @@ def _scenarios():
     return [({"draw": d}, ueejam.Scenario(T=40.0, dt=1.0, jammers=ueejam.random_jammers(2, (5, d)))) for d in range(2)]
 
 
-KEYS = ("energy_efficiency_kbit_per_j", "energy_j", "sum_throughput_kbit")
+KEYS = ("table1_energy_efficiency", "energy_j", "table1_throughput_kbit")
 
 
 @pytest.fixture(scope="module")
@@ -44,7 +45,7 @@ def test_sweep_returns_a_tidy_table(local_rows):
         assert r["status"] == "optimal" and r["M"] == 2 and r["T"] == 40.0 and r["draw"] in (0, 1)
         assert r["max_residual"] < 1e-6 and r["solves"] > 0
     for d in (0, 1):
-        ee = {r["algorithm"]: r["energy_efficiency_kbit_per_j"] for r in local_rows if r["draw"] == d}
+        ee = {r["algorithm"]: r["table1_energy_efficiency"] for r in local_rows if r["draw"] == d}
         assert ee["max-ee"] >= max(ee["max-throughput"], ee["max-ee-no-jamming"])
 
 
@@ -84,6 +85,17 @@ def test_a_failed_run_is_a_row_with_its_status(tmp_path):
     assert math.isnan(r["energy_j"]) and r["converged"] is False
 
 
+def test_sweep_rows_use_the_metrics_names_and_say_where_they_came_from(tmp_path):
+    rows = ueejam.sweep(_scenarios()[:1], "max-throughput", jobs=1, cache=tmp_path, progress=False)  # one name
+    (r,) = rows
+    assert r["algorithm"] == "max-throughput" and r["from_cache"] is False
+    assert set(SUMMARY_KEYS) <= set(r)
+    assert r["energy_efficiency"] == pytest.approx(r["table1_energy_efficiency"] * r["dt"], rel=1e-12)
+    assert r["throughput_kbit"] / r["energy_j"] == pytest.approx(r["energy_efficiency"], rel=1e-12)
+    (again,) = ueejam.sweep(_scenarios()[:1], "max-throughput", jobs=1, cache=tmp_path, progress=False)
+    assert again["from_cache"] is True and again["energy_efficiency"] == r["energy_efficiency"]
+
+
 def test_sweep_rejects_bad_input(tmp_path):
     with pytest.raises(ValueError, match=r"unknown option\(s\) mu_outer of ueejam.solve"):
         ueejam.sweep(_scenarios(), cache=tmp_path, progress=False, mu_outer=1e-3)
@@ -119,4 +131,4 @@ def test_a_non_robust_sweep_over_radii_is_one_computation(tmp_path):
     for task, (sol, status, _) in zip(tasks, results):
         assert status == "optimal" and sol.scenario == task.scenario
         np.testing.assert_allclose(sol.q, solo.q, atol=1e-6)
-        assert sol.metrics.ee_kbit_per_j == pytest.approx(solo.metrics.ee_kbit_per_j, rel=1e-6)
+        assert sol.metrics.energy_efficiency == pytest.approx(solo.metrics.energy_efficiency, rel=1e-6)

@@ -40,14 +40,14 @@ def ex() -> Explorer:
 
 
 def ee_of(explorer: Explorer) -> dict[str, float]:
-    return {row["algorithm"]: row["ee_physical_kbit_per_j"] for row in explorer.metrics()}
+    return {row["algorithm"]: row["energy_efficiency"] for row in explorer.metrics()}
 
 
 def test_first_update_is_the_cold_solve(ex, cold):
     assert ex.shown_scenario == ueejam.Scenario(T=T, dt=DT)
     assert set(ee_of(ex)) == set(ueejam.ALGORITHMS)
     for alg, ee in ee_of(ex).items():
-        assert ee == pytest.approx(cold[alg].metrics.ee_kbit_per_j, rel=1e-9)
+        assert ee == pytest.approx(cold[alg].metrics.energy_efficiency, rel=1e-9)
         assert ex.records[alg].how == "cold"
     assert ex.records["max-ee"].guaranteed
     assert "benchmarks=" in ex.records["max-ee"].call
@@ -61,12 +61,12 @@ def test_ee_shown_is_physical_and_labelled(ex):
     for row in ex.metrics():
         m = ex.results[row["algorithm"]].metrics
         physical = DT * float(np.sum(m.rate_bps)) / m.energy_j / 1e3  # dt * sum R / E in kbit/J
-        assert row["ee_physical_kbit_per_j"] == pytest.approx(m.ee_kbit_per_j, rel=1e-12)
-        assert row["ee_physical_kbit_per_j"] == pytest.approx(physical, rel=1e-12)
-        table1 = row["energy_efficiency_kbit_per_j"]
-        assert table1 == pytest.approx(row["ee_physical_kbit_per_j"] / DT, rel=1e-12)  # sum R / E: 1/dt apart
-        assert f'data-algorithm="{row["algorithm"]}" data-ee="{row["ee_physical_kbit_per_j"]!r}"' in html
-        assert f">{row['ee_physical_kbit_per_j']:.4f}</td>" in html
+        assert row["energy_efficiency"] == pytest.approx(m.energy_efficiency, rel=1e-12)
+        assert row["energy_efficiency"] == pytest.approx(physical, rel=1e-12)
+        table1 = row["table1_energy_efficiency"]
+        assert table1 == pytest.approx(row["energy_efficiency"] / DT, rel=1e-12)  # sum R / E: 1/dt apart
+        assert f'data-algorithm="{row["algorithm"]}" data-ee="{row["energy_efficiency"]!r}"' in html
+        assert f">{row['energy_efficiency']:.4f}</td>" in html
 
 
 def test_physical_ee_barely_moves_with_the_slot_length(ex):
@@ -75,8 +75,8 @@ def test_physical_ee_barely_moves_with_the_slot_length(ex):
     assert ex.update(), ex.error
     assert ex.shown_scenario.dt == 1.0 and ex.records["max-ee"].how == "warm (resampled)"
     for before, after in zip(at_2s, ex.metrics()):
-        assert after["ee_physical_kbit_per_j"] == pytest.approx(before["ee_physical_kbit_per_j"], rel=0.05)
-        ratio = after["energy_efficiency_kbit_per_j"] / before["energy_efficiency_kbit_per_j"]
+        assert after["energy_efficiency"] == pytest.approx(before["energy_efficiency"], rel=0.05)
+        ratio = after["table1_energy_efficiency"] / before["table1_energy_efficiency"]
         assert ratio == pytest.approx(2.0, rel=0.05)  # Table I's doubles
 
 
@@ -94,7 +94,7 @@ def test_warm_start_is_the_recorded_call(ex, cold):
     for alg, ee in ee_of(ex).items():
         assert ex.records[alg].how == "warm (resampled)"
         assert "ueejam.resample(previous.trajectory" in ex.records[alg].call
-        assert ee == pytest.approx(warm[alg].metrics.ee_kbit_per_j, rel=1e-9)
+        assert ee == pytest.approx(warm[alg].metrics.energy_efficiency, rel=1e-9)
         assert ex.results[alg].metrics.max_residual < 1e-6
 
 
@@ -159,7 +159,7 @@ def test_a_jammer_radius_designs_robustly_draws_the_disks_and_shows_the_worst_ca
     before = ex.results
     assert "worst case" not in headers(ex.metrics_html())
     for row in ex.metrics():  # radius 0: the worst case is the listed positions
-        assert row["worst_ee_physical_kbit_per_j"] == pytest.approx(row["ee_physical_kbit_per_j"], rel=1e-12)
+        assert row["worst_energy_efficiency"] == pytest.approx(row["energy_efficiency"], rel=1e-12)
     ex.set(jammer_radius=100.0)
     assert ex.update(), ex.error
     s = ex.shown_scenario
@@ -168,20 +168,20 @@ def test_a_jammer_radius_designs_robustly_draws_the_disks_and_shows_the_worst_ca
     assert ex.records["max-ee-no-jamming"].how == "re-evaluated"  # its design has no jammers, nor disks
     assert ex.results["max-ee"].options.robust and ex.results["max-throughput"].options.robust
     again = ueejam.solve(s, "max-ee", start=before["max-ee"], benchmarks=[ex.results[b] for b in ueejam.BENCHMARKS])
-    assert ee_of(ex)["max-ee"] == pytest.approx(again.metrics.ee_kbit_per_j, rel=1e-9)  # the recorded call
+    assert ee_of(ex)["max-ee"] == pytest.approx(again.metrics.energy_efficiency, rel=1e-9)  # the recorded call
     worst_before = ueejam.evaluate_worst_case(s, before["max-ee"].q, before["max-ee"].v, before["max-ee"].a)
     html = ex.metrics_html()
     assert headers(html)[:3] == ["design", "EE (kbit/J)", "worst case"]
     assert "lower bound for any placement" in html
     for row in ex.metrics():
         sol = ex.results[row["algorithm"]]
-        worst = ueejam.evaluate_worst_case(s, sol.q, sol.v, sol.a).ee_kbit_per_j
-        assert row["worst_ee_physical_kbit_per_j"] == pytest.approx(worst, rel=1e-12)
-        assert worst < 0.97 * row["ee_physical_kbit_per_j"], row["algorithm"]  # the jammer at its worst costs EE
+        worst = ueejam.evaluate_worst_case(s, sol.q, sol.v, sol.a).energy_efficiency
+        assert row["worst_energy_efficiency"] == pytest.approx(worst, rel=1e-12)
+        assert worst < 0.97 * row["energy_efficiency"], row["algorithm"]  # the jammer at its worst costs EE
         assert f">{worst:.4f}</td>" in html
-    worst_max_ee = next(r for r in ex.metrics() if r["algorithm"] == "max-ee")["worst_ee_physical_kbit_per_j"]
+    worst_max_ee = next(r for r in ex.metrics() if r["algorithm"] == "max-ee")["worst_energy_efficiency"]
     # robust, warm from the paper's design: SCA on the worst case cannot end below its start there
-    assert worst_max_ee >= worst_before.ee_kbit_per_j * (1 - 1e-9)
+    assert worst_max_ee >= worst_before.energy_efficiency * (1 - 1e-9)
     ax = ex.draw().axes[0]
     assert [(c.center, c.radius) for c in ax.patches if isinstance(c, Circle)] == [((0.0, 0.0), 100.0)]
     assert "r = 100 m" in ax.get_title() and ax.get_ylim()[0] < -100
@@ -335,7 +335,7 @@ def test_app_cold_button_solves_from_scratch(app):
     bench = [ueejam.solve(s, alg) for alg in ueejam.BENCHMARKS]
     ee = ueejam.solve(s, "max-ee", benchmarks=bench)
     assert app.explorer.records["max-ee"].how == "cold"
-    assert ee_of(app.explorer)["max-ee"] == pytest.approx(ee.metrics.ee_kbit_per_j, rel=1e-9)
+    assert ee_of(app.explorer)["max-ee"] == pytest.approx(ee.metrics.energy_efficiency, rel=1e-9)
 
 
 def test_bench_explorer_reports_each_change(capsys):
@@ -343,10 +343,10 @@ def test_bench_explorer_reports_each_change(capsys):
     printed = capsys.readouterr().out
     assert [r["change"] for r in out["rows"]] == ["jammer 1: x + 50 m", "T + 10 s", "P_m x 2"]
     assert all(r["ok"] for r in out["rows"]) and len(out["solve_s"]) == len(out["render_s"]) == 3
-    ees = [r["ee_kbit_per_j"] for r in out["rows"]]
+    ees = [r["energy_efficiency"] for r in out["rows"]]
     assert len(set(ees)) == 3, ees  # each change was applied and re-solved
     for r in out["rows"]:
-        assert f"{r['ee_kbit_per_j']:.4f}" in printed
+        assert f"{r['energy_efficiency']:.4f}" in printed
     assert f"median {out['median_s']:.2f} s, worst {out['worst_s']:.2f} s" in printed
     with pytest.raises(ValueError, match="changes must be an integer >= 1"):
         bench_explorer(changes=0)

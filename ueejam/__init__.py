@@ -5,8 +5,8 @@ UAV-Enabled Communication Under Malicious Jamming", IEEE Wireless Communications
 Letters 10(2), 2021.
 """
 
-from .algorithms import ALGORITHMS, BENCHMARKS, LABELS, Iteration, Solution, resample, solve
-from .cache import ResultCache
+from .algorithms import ALGORITHMS, BENCHMARKS, LABELS, Iteration, Solution, resample
+from .cache import ResultCache, solve
 from .initial import Trajectory, default_start, over_source, straight_line, track
 from .model import Metrics, evaluate, evaluate_worst_case
 from .options import NAMED_STARTS, STRATEGIES, SolveOptions

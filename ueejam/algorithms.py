@@ -3,7 +3,7 @@
 :func:`ueejam.solve` is the entry point::
 
     sol = ueejam.solve(ueejam.paper_case(1), "max-ee")
-    sol.metrics.energy_efficiency
+    sol.metrics.table1_energy_efficiency
 
 Algorithms
 ----------
@@ -26,6 +26,7 @@ defined, checked and documented.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -129,7 +130,10 @@ class Solution:
     converged : bool
         True when the outer loop stopped by the mu criterion (and every inner loop by eta).
     start : str
-        Which starting point produced the trajectory.
+        Which starting point produced the trajectory: a name of
+        :data:`~ueejam.options.NAMED_STARTS` as ``start=`` spells it (e.g. "loiter-ccw"),
+        which ``solve(..., start=sol.start)`` accepts back, or the label of a trajectory
+        given as the start (e.g. "max-throughput solution" for Max EE's guarantee).
     options : SolveOptions
         The options as they applied to this run (:func:`~ueejam.algorithms.effective_options`).
     candidates : tuple of (str, float)
@@ -139,6 +143,14 @@ class Solution:
     total_solves, total_solver_time : int, float
         Every convex solve of the call (all starts, tracking QPs and any benchmark runs
         it solved itself), and the seconds spent inside the solver.
+    from_cache : bool
+        True when this call loaded the solution from the result cache instead of solving
+        (``wall_time`` and the solve counts are then those of the run that computed it);
+        see :mod:`ueejam.cache` for when results are cached.
+    worst_case_metrics : Metrics
+        The metrics with every jammer at the point of its disk nearest the UAV
+        (:func:`ueejam.evaluate_worst_case`): what a robust design (``jammer_radius`` > 0)
+        is designed for. Equal to ``metrics`` when every radius is 0.
     """
 
     scenario: Scenario
@@ -155,6 +167,12 @@ class Solution:
     wall_time: float = 0.0
     total_solves: int = 0
     total_solver_time: float = 0.0
+    from_cache: bool = False
+
+    @functools.cached_property
+    def worst_case_metrics(self) -> Metrics:
+        """The metrics with every jammer at its disk's point nearest the UAV (see the class docstring)."""
+        return model.evaluate_worst_case(self.scenario, self.q, self.v, self.a)
 
     @property
     def trajectory(self) -> Trajectory:
@@ -208,7 +226,7 @@ class _Problem:
 
 def _objective_of(design: Scenario, kind: str, traj: Trajectory) -> float:
     m = model.evaluate_worst_case(design, traj.q, traj.v, traj.a)  # model.evaluate when every radius is 0
-    return m.energy_efficiency if kind == "ee" else m.sum_throughput_kbit
+    return m.table1_energy_efficiency if kind == "ee" else m.table1_throughput_kbit
 
 
 def _kind(algorithm: str) -> str:
@@ -325,7 +343,9 @@ def solve(
     callback: Callable[[Iteration, Trajectory], None] | None = None,
     **option_values: Any,
 ) -> Solution:
-    """Design the UAV trajectory with one of the paper's three algorithms.
+    """Design the UAV trajectory with one of the paper's three algorithms (without the result cache).
+
+    :func:`ueejam.solve` is this function under the caching policy of :mod:`ueejam.cache`.
 
     Parameters
     ----------
@@ -498,7 +518,7 @@ def _build_starts(p: _Problem) -> tuple[list[_Start], bool]:
     starts, reasons = [], []
     for name in AUTO_STARTS[p.kind]:
         try:
-            starts.append(_Start(NAMED_STARTS[name](first), given=False))
+            starts.append(_named_start(first, name))
         except (ValueError, SolverError) as exc:  # this start does not exist here; say why if none does
             reasons.append(str(exc))
     if not starts:
@@ -506,10 +526,18 @@ def _build_starts(p: _Problem) -> tuple[list[_Start], bool]:
     return starts, True
 
 
+def _named_start(first: Scenario, name: str) -> _Start:
+    """The start ``name`` of :data:`~ueejam.options.NAMED_STARTS` on the first stage's slots, labelled by its name.
+
+    The label becomes ``Solution.start``, so a solution's start is accepted back as ``start=``.
+    """
+    return _Start(dataclasses.replace(NAMED_STARTS[name](first), label=name), given=False)
+
+
 def _start_of(scenario: Scenario, first: Scenario, spec) -> _Start:
     """A named start built on the first stage's slots, or a given trajectory (or solution) checked feasible."""
     if isinstance(spec, str):
-        return _Start(NAMED_STARTS[spec](first), given=False)
+        return _named_start(first, spec)
     if isinstance(spec, Solution):
         spec = Trajectory(spec.q, spec.v, spec.a, f"{spec.algorithm} solution")
     return _Start(check_feasible(scenario, spec, f"the start {spec.label or 'trajectory'}"), given=True)

@@ -10,22 +10,41 @@ with one warning line.
 
 "Max EE without jamming" is keyed by the scenario without its jammers: cases 2-4 of
 Table I share one design and one solve, and each is evaluated under its own jammers.
+
+The caching policy
+------------------
+One rule for every entry point (:func:`ueejam.solve`, :func:`ueejam.sweep`, Table I and
+Fig. 5, the command line), applied by :func:`resolve_cache`: a call keeps and reuses
+results on disk when it is given a cache (``cache=ResultCache(...)`` or a directory,
+``cache=True`` for :func:`default_directory`, ``--cache DIR`` on the command line) or,
+when it is given none, when the environment variable ``UEEJAM_CACHE_DIR`` names a
+directory. ``cache=False`` (``--no-cache``) turns it off for one call; leaving
+``UEEJAM_CACHE_DIR`` unset (or empty) turns it off everywhere. Without a cache on disk a
+sweep still shares computations among its own runs through a temporary cache, deleted
+when it returns. A solve with ``callback`` or ``benchmarks`` needs the run itself and is
+never cached. Every result says where it came from: ``Solution.from_cache`` is True when
+the call loaded it instead of solving (``wall_time`` is then the original solve's), a
+sweep row has the column ``from_cache``, and the command line prints it.
 """
 
 from __future__ import annotations
 
 import ast
+import dataclasses
 import hashlib
 import os
 import warnings
+from collections.abc import Callable, Sequence
 from importlib import metadata
 from pathlib import Path
+from typing import Any
 
 import joblib
 
 from .algorithms import (
     ALGORITHMS,
     BENCHMARKS,
+    Iteration,
     Solution,
     benchmark_options,
     design_scenario,
@@ -33,6 +52,8 @@ from .algorithms import (
     solve_with,
     with_scenario,
 )
+from .algorithms import solve as _solve
+from .initial import Trajectory
 from .options import SolveOptions, solve_options
 from .scenario import Scenario
 
@@ -87,9 +108,37 @@ def code_version() -> str:
     return _CODE_VERSION
 
 
+#: The environment variable of the caching policy: a directory turns the cache on everywhere.
+CACHE_ENV = "UEEJAM_CACHE_DIR"
+
+
 def default_directory() -> Path:
-    """``$UEEJAM_CACHE_DIR``, else ``~/.cache/ueejam``."""
-    return Path(os.environ.get("UEEJAM_CACHE_DIR") or Path.home() / ".cache" / "ueejam")
+    """``$UEEJAM_CACHE_DIR``, else ``~/.cache/ueejam``: where ``ResultCache()`` and ``cache=True`` keep results."""
+    return Path(os.environ.get(CACHE_ENV) or Path.home() / ".cache" / "ueejam")
+
+
+def resolve_cache(cache: ResultCache | str | Path | bool | None = None) -> ResultCache | None:
+    """The cache a call uses under the caching policy (module docstring); None: no cache on disk.
+
+    Parameters
+    ----------
+    cache : ResultCache, path, bool or None
+        A cache or its directory: that one. True: :func:`default_directory`. False: none.
+        None (the default of every entry point): ``$UEEJAM_CACHE_DIR`` if it is set and
+        not empty, else none.
+    """
+    if cache is False:
+        return None
+    if isinstance(cache, ResultCache):
+        return cache
+    if cache is True:
+        return ResultCache(default_directory())
+    if cache is None:
+        directory = os.environ.get(CACHE_ENV)
+        return ResultCache(directory) if directory else None
+    if isinstance(cache, (str, Path)):
+        return ResultCache(cache)
+    raise ValueError(f"cache must be a ResultCache, a directory, True, False or None, got {cache!r}")
 
 
 def private_directory(path: str | Path) -> Path:
@@ -168,7 +217,8 @@ class ResultCache:
             if name in option_values:
                 raise ValueError(f"{name} cannot be used with the result cache")
         key = self._key(scenario, algorithm, solve_options(options, **option_values))
-        return with_scenario(self._load_or_compute(key), scenario)
+        hit = self._solve.check_call_in_cache(*key, cache_dir=str(self.directory))
+        return dataclasses.replace(with_scenario(self._load_or_compute(key), scenario), from_cache=hit)
 
     def _load_or_compute(self, key: tuple) -> Solution:
         """The entry of ``key``, computed first if missing; a damaged one is cleared and computed again."""
@@ -202,3 +252,53 @@ class ResultCache:
     def clear(self) -> None:
         """Delete every cached result."""
         self._memory.clear(warn=False)
+
+
+def solve(
+    scenario: Scenario,
+    algorithm: str = "max-ee",
+    *,
+    options: SolveOptions | None = None,
+    benchmarks: Sequence[Solution] | None = None,
+    callback: Callable[[Iteration, Trajectory], None] | None = None,
+    cache: ResultCache | str | Path | bool | None = None,
+    **option_values: Any,
+) -> Solution:
+    """Design the UAV trajectory with one of the paper's three algorithms, through the cache policy.
+
+    :func:`ueejam.algorithms.solve` (every argument, see there and :class:`ueejam.SolveOptions`),
+    read from and kept in the result cache that :func:`resolve_cache` gives for ``cache``:
+    by default ``$UEEJAM_CACHE_DIR`` when it is set, else no cache (module docstring).
+
+    Parameters
+    ----------
+    scenario : Scenario
+    algorithm : {"max-ee", "max-throughput", "max-ee-no-jamming"}
+    options : SolveOptions, optional
+        How to solve (default ``SolveOptions()``).
+    benchmarks : sequence of Solution, optional
+        Already solved benchmark runs for the guarantee of "max-ee" (not cached).
+    callback : callable, optional
+        ``callback(iteration, trajectory)`` after every outer iteration (not cached).
+    cache : ResultCache, path, bool or None
+        See :func:`resolve_cache`; ``False`` always solves.
+    **option_values
+        Fields of :class:`ueejam.SolveOptions`: ``solve(s, "max-ee", start="straight", mu=1e-4)``.
+
+    Returns
+    -------
+    Solution
+        ``from_cache`` says whether it was loaded instead of solved.
+
+    Raises
+    ------
+    ValueError
+        For an unknown algorithm or option, a bad option value, or a start that does not
+        exist for this scenario; before anything is solved.
+    SolverError
+        If a convex solve does not end "optimal".
+    """
+    store = resolve_cache(cache) if benchmarks is None and callback is None else None
+    if store is None:
+        return _solve(scenario, algorithm, options=options, benchmarks=benchmarks, callback=callback, **option_values)
+    return store.solve(scenario, algorithm, options=options, **option_values)

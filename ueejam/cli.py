@@ -84,7 +84,7 @@ def cmd_solve(args) -> int:
     if np.any(scenario.jammer_radii > 0):  # jammers known within disks (beyond the paper)
         from .model import evaluate_worst_case
 
-        worst = evaluate_worst_case(scenario, sol.q, sol.v, sol.a).energy_efficiency
+        worst = evaluate_worst_case(scenario, sol.q, sol.v, sol.a).table1_energy_efficiency
         print(
             f"  {'EE, jammers at their worst':<28} {worst:.6g}   "
             f"(radii {', '.join(f'{r:g}' for r in scenario.jammer_radii)} m; "

@@ -484,7 +484,7 @@ def loiter(
             legs = (_Leg.of(D1, W, U, a_t), _Leg.of(D2, W, U, a_t))
             q, v, a = _loiter_reference(s, c, r, sign, th_in, arc, legs)
             m = model.evaluate(s, q, v, a)
-            score = m.energy_efficiency if objective == "ee" else m.sum_throughput_kbit
+            score = m.table1_energy_efficiency if objective == "ee" else m.table1_throughput_kbit
             if score > best_score:
                 best, best_score = (q, v), score
         laps += 1

@@ -194,23 +194,29 @@ def residuals(scenario: Scenario, q: np.ndarray, v: np.ndarray, a: np.ndarray) -
 
 @dataclass(frozen=True, eq=False)
 class Metrics:
-    """Performance of one trajectory under one scenario (Table I's columns and more).
+    """Performance of one trajectory under one scenario: physical quantities, and Table I's columns.
+
+    The plain names are physical and do not depend on the slot length: ``throughput_kbit``
+    is the data delivered, dt sum_n R[n], and ``energy_efficiency`` is bits per joule.
+    Table I's convention, rates summed over the slots without dt (errata item 1), has its
+    own names, ``table1_throughput_kbit`` and ``table1_energy_efficiency``: the objective
+    (24) of the paper and the numbers of its Table I. The two EEs differ by the factor dt.
 
     Attributes
     ----------
     average_speed : float
         Mean of ||v[n]|| over the slots (m/s).
-    sum_throughput_kbit : float
-        sum_n R[n] / 1e3: Table I's "sum throughput (kbits)", which omits dt
-        (errata item 1).
-    throughput_bits : float
-        dt * sum_n R[n]: the bits actually delivered.
+    throughput_kbit : float
+        dt * sum_n R[n] / 1e3: the data delivered (kbit).
     energy_j : float
         E_UAV of eq. (9), Delta_K included (J).
     energy_efficiency : float
-        sum_throughput_kbit / energy_j: Table I's "kbits/joule" (depends on dt).
-    ee_kbit_per_j : float
-        throughput_bits / 1e3 / energy_j: the physical kbit per joule (independent of dt).
+        throughput_kbit / energy_j: the physical EE (kbit/J), independent of dt.
+    table1_throughput_kbit : float
+        sum_n R[n] / 1e3: Table I's "sum throughput (kbits)", which omits dt (errata item 1).
+    table1_energy_efficiency : float
+        table1_throughput_kbit / energy_j: Table I's "kbits/joule", the objective (24)
+        (1/dt times the physical EE).
     delta_k_j : float
         The Delta_K part of the energy (J).
     rate_bps, power_w, speed : ndarray
@@ -220,11 +226,11 @@ class Metrics:
     """
 
     average_speed: float
-    sum_throughput_kbit: float
-    throughput_bits: float
+    throughput_kbit: float
     energy_j: float
     energy_efficiency: float
-    ee_kbit_per_j: float
+    table1_throughput_kbit: float
+    table1_energy_efficiency: float
     delta_k_j: float
     rate_bps: np.ndarray = field(repr=False)
     power_w: np.ndarray = field(repr=False)
@@ -237,40 +243,31 @@ class Metrics:
         return max(self.residuals.values())
 
     def summary(self) -> dict[str, float]:
-        """The scalar metrics as a plain dict with the keys :data:`~ueejam.model.SUMMARY_KEYS` (for tables and JSON)."""
-        values = (
-            self.average_speed,
-            self.sum_throughput_kbit,
-            self.throughput_bits,
-            self.energy_j,
-            self.energy_efficiency,
-            self.ee_kbit_per_j,
-            self.delta_k_j,
-            self.max_residual,
-        )
-        return dict(zip(SUMMARY_KEYS, values))
+        """The scalar metrics as a plain dict: :data:`~ueejam.model.SUMMARY_KEYS`, the attributes' own names."""
+        return {key: float(getattr(self, key)) for key in SUMMARY_KEYS}
 
 
-#: The keys of :meth:`ueejam.Metrics.summary`, with their units.
+#: The keys of :meth:`ueejam.Metrics.summary` (and the metric columns of :func:`ueejam.sweep`): the names of
+#: the scalar attributes of :class:`~ueejam.model.Metrics`, units in :data:`SUMMARY_LABELS`.
 SUMMARY_KEYS = (
-    "average_speed_m_s",
-    "sum_throughput_kbit",
-    "throughput_bits",
+    "average_speed",
+    "throughput_kbit",
     "energy_j",
-    "energy_efficiency_kbit_per_j",
-    "ee_physical_kbit_per_j",
+    "energy_efficiency",
+    "table1_throughput_kbit",
+    "table1_energy_efficiency",
     "delta_k_j",
     "max_residual",
 )
 #: A short heading for each key of :meth:`ueejam.Metrics.summary` (tables, the CLI, the explorer): ΣR is Table I's
-#: sum of R[n] (errata item 1), dt·ΣR the bits delivered.
+#: sum of R[n] without dt (errata item 1), dt·ΣR the data delivered.
 SUMMARY_LABELS = {
-    "average_speed_m_s": "speed (m/s)",
-    "sum_throughput_kbit": "throughput ΣR (kbit)",
-    "throughput_bits": "throughput dt·ΣR (bit)",
+    "average_speed": "speed (m/s)",
+    "throughput_kbit": "throughput dt·ΣR (kbit)",
     "energy_j": "energy (J)",
-    "energy_efficiency_kbit_per_j": "EE ΣR/E (kbit/J)",
-    "ee_physical_kbit_per_j": "EE dt·ΣR/E (kbit/J)",
+    "energy_efficiency": "EE dt·ΣR/E (kbit/J)",
+    "table1_throughput_kbit": "Table I throughput ΣR (kbit)",
+    "table1_energy_efficiency": "Table I EE ΣR/E (kbit/J)",
     "delta_k_j": "ΔK (J)",
     "max_residual": "max violation of (1)-(7)",
 }
@@ -312,15 +309,15 @@ def _evaluate(scenario: Scenario, q: np.ndarray, v: np.ndarray, a: np.ndarray, w
         raise ValueError("v must be nonzero in every slot: the propulsion power c2/||v|| is infinite at rest")
     r = rate(scenario, q, worst_case)
     e = energy(scenario, v, a)
-    sum_kbit = float(np.sum(r)) / 1e3
-    bits = scenario.dt * float(np.sum(r))
+    sum_kbit = float(np.sum(r)) / 1e3  # Table I's sum of R[n] (kbit/s summed over the slots)
+    kbit = scenario.dt * sum_kbit  # the data delivered
     return Metrics(
         average_speed=float(np.mean(speed)),
-        sum_throughput_kbit=sum_kbit,
-        throughput_bits=bits,
+        throughput_kbit=kbit,
         energy_j=e,
-        energy_efficiency=sum_kbit / e,
-        ee_kbit_per_j=bits / 1e3 / e,
+        energy_efficiency=kbit / e,
+        table1_throughput_kbit=sum_kbit,
+        table1_energy_efficiency=sum_kbit / e,
         delta_k_j=delta_k(scenario, v),
         rate_bps=r,
         power_w=propulsion_power(scenario, v, a),

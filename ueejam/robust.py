@@ -37,7 +37,7 @@ def placement_efficiency(
     """The EE (Table I's kbit/J) of the trajectory (q, v, a) with the jammers at each placement, shape (n,).
 
     ``placements`` has shape (n, M, 2), e.g. from :func:`sample_placements`; entry k is
-    ``ueejam.evaluate(scenario.replace(jammers=placements[k]), q, v, a).energy_efficiency``.
+    ``ueejam.evaluate(scenario.replace(jammers=placements[k]), q, v, a).table1_energy_efficiency``.
     """
     s = scenario
     placements = np.asarray(placements, dtype=float)

@@ -12,6 +12,7 @@ import dataclasses
 import json
 import math
 import tomllib
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -49,6 +50,29 @@ def _number(name: str, value: Any, *, positive: bool = False, nonnegative: bool 
     if nonnegative and x < 0:
         raise ValueError(f"{name} must be >= 0, got {x:g}")
     return x
+
+
+def _is_real(x: Any) -> bool:
+    return not isinstance(x, bool) and isinstance(x, (int, float, np.integer, np.floating))
+
+
+#: Values far outside the physical range, most likely a slip of units: (field, low, high, the likely slip).
+#: Outside [low, high] :class:`Scenario` warns (UserWarning) and goes on; the paper has H = 100 m, 0.1 W.
+UNIT_SLIPS: tuple[tuple[str, float, float, str], ...] = (
+    ("H", 1.0, 20e3, "H is in metres: a height in km by mistake?"),
+    ("P_s", 0.0, 10.0, "P_s is in watts: a value in dBm by mistake? (20 dBm = 0.1 W)"),
+    ("P_m", 0.0, 10.0, "P_m is in watts: a value in dBm by mistake? (20 dBm = 0.1 W)"),
+)
+
+
+def _warn_units(s: Scenario) -> None:
+    """Warn (naming the field and the likely slip) about values far outside :data:`UNIT_SLIPS`' ranges."""
+    for name, low, high, slip in UNIT_SLIPS:
+        values = s.jammer_powers if name == "P_m" else [getattr(s, name)]
+        for x in values:
+            if not low <= x <= high:
+                warnings.warn(f"{name} = {x:g} is far outside [{low:g}, {high:g}]: {slip}", UserWarning, stacklevel=4)
+                break
 
 
 #: The position update of eqs. (1) and (3), q[n] = q[n-1] + v[n] dt + c a[n] dt^2, by its c:
@@ -159,6 +183,11 @@ class Scenario:
             jammers = jammers.tolist()
         if jammers is None or isinstance(jammers, (str, bytes)) or not hasattr(jammers, "__len__"):
             raise ValueError(f"jammers must be a list of (x, y) points in metres, got {jammers!r}")
+        if len(jammers) == 2 and all(_is_real(x) for x in jammers):  # one point without the outer list
+            raise ValueError(
+                f"jammers must be a list of (x, y) points in metres, got the single point {tuple(jammers)!r}: "
+                f"for one jammer write jammers=[{tuple(jammers)!r}]"
+            )
         set_("jammers", tuple(_point(f"jammers[{i}]", j) for i, j in enumerate(jammers)))
         M = len(self.jammers)
 
@@ -184,6 +213,8 @@ class Scenario:
                 f"jammer_radius > 0 (the robust design) needs channel='free-space', got "
                 f"channel={self.channel!r}: the LoS/NLoS bounds do not cover jammers in disks"
             )
+
+        _warn_units(self)
 
         N = self.T / self.dt
         if abs(N - round(N)) > 1e-9 * max(1.0, N) or round(N) < 2:
@@ -259,11 +290,23 @@ class Scenario:
 
     # ----------------------------------------------------------------- variants and I/O
     def replace(self, **changes: Any) -> Scenario:
-        """A copy with some fields changed (validated like a new scenario)."""
-        if "jammers" in changes and "P_m" not in changes and isinstance(self.P_m, tuple):
-            raise ValueError("P_m has one value per jammer: give P_m together with new jammers")
-        if "jammers" in changes and "jammer_radius" not in changes and isinstance(self.jammer_radius, tuple):
-            raise ValueError("jammer_radius has one value per jammer: give jammer_radius together with new jammers")
+        """A copy with some fields changed (validated like a new scenario).
+
+        New ``jammers`` keep the per-jammer ``P_m`` and ``jammer_radius`` (jammer m keeps its
+        power and radius) when their number is unchanged; when it changes, per-jammer values
+        must be given with them (ValueError saying so).
+        """
+        if "jammers" in changes:
+            try:
+                count = len(changes["jammers"])
+            except TypeError:
+                count = None  # not a list: the check of the new scenario says what is wrong
+            for name in ("P_m", "jammer_radius"):
+                if name not in changes and isinstance(getattr(self, name), tuple) and count != self.M:
+                    raise ValueError(
+                        f"{name} has one value per jammer ({self.M} values) and the new jammers are {count}: "
+                        f"give {name} together with the new jammers, e.g. replace(jammers=..., {name}=[...])"
+                    )
         return dataclasses.replace(self, **changes)
 
     def without_jammers(self) -> Scenario:

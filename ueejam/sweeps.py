@@ -25,7 +25,7 @@ import numpy as np
 from tqdm.auto import tqdm
 
 from .algorithms import ALGORITHMS, Solution, design_scenario, with_scenario
-from .cache import ResultCache
+from .cache import ResultCache, resolve_cache
 from .model import SUMMARY_KEYS
 from .options import SolveOptions, solve_options
 from .scenario import JAMMER_SQUARE, Scenario
@@ -83,7 +83,7 @@ def run_tasks(
     *,
     executor: Executor | None = None,
     jobs: int | None = None,
-    cache: ResultCache | str | Path | None = None,
+    cache: ResultCache | str | Path | bool | None = None,
     progress: bool = True,
     desc: str = "runs",
     options: SolveOptions | None = None,
@@ -94,15 +94,17 @@ def run_tasks(
     Each distinct computation runs once (tasks that share it read it from the cache).
     Benchmark runs go first; a "max-ee" task is submitted when the benchmark tasks of its
     scenario are done. Failures are returned as (None, status, message). ``options`` and
-    ``option_values`` are those of :func:`ueejam.solve`, for every task.
+    ``option_values`` are those of :func:`ueejam.solve`, for every task; ``cache`` follows
+    the caching policy (:func:`ueejam.cache.resolve_cache`).
     """
     tasks = list(tasks)
     for t in tasks:
         if t.algorithm not in ALGORITHMS:
             raise ValueError(f"unknown algorithm {t.algorithm!r}; choose one of {', '.join(ALGORITHMS)}")
     options = solve_options(options, **option_values)  # a bad option fails here, not in every worker
+    cache = resolve_cache(cache)  # the caching policy of ueejam.cache
     tmp = tempfile.TemporaryDirectory(prefix="ueejam-cache-") if cache is None else None
-    cache = ResultCache(tmp.name if tmp else cache) if not isinstance(cache, ResultCache) else cache
+    cache = cache if tmp is None else ResultCache(tmp.name)  # runs share computations even without a cache
     own = executor is None
     if own:
         executor = ProcessPoolExecutor(max_workers=jobs or os.cpu_count() or 1)
@@ -166,11 +168,11 @@ def run_tasks(
 
 def sweep(
     scenarios: Iterable[Scenario] | Iterable[tuple[Mapping, Scenario]],
-    algorithms: Sequence[str] = ALGORITHMS,
+    algorithms: str | Sequence[str] = ALGORITHMS,
     *,
     executor: Executor | None = None,
     jobs: int | None = None,
-    cache: ResultCache | str | Path | None = None,
+    cache: ResultCache | str | Path | bool | None = None,
     progress: bool = True,
     options: SolveOptions | None = None,
     **option_values,
@@ -181,13 +183,15 @@ def sweep(
     ----------
     scenarios : iterable of Scenario, or of (params, Scenario)
         ``params`` (a mapping, e.g. ``{"M": 2, "draw": 7}``) become columns of the table.
-    algorithms : sequence of str
+    algorithms : str or sequence of str
+        One name of :data:`ueejam.ALGORITHMS` (``"max-ee"``) or several (default: all three).
     executor : concurrent.futures.Executor, optional
         Default: a process pool with ``jobs`` workers (default: the machine's cores).
         For a dask.distributed cluster, pass ``client.get_executor()``.
-    cache : ResultCache or path, optional
+    cache : ResultCache, path, bool, optional
         Where results are kept; a rerun (or an interrupted sweep) loads what is there.
-        Default: a temporary cache for this call only.
+        The caching policy of :mod:`ueejam.cache`: default ``$UEEJAM_CACHE_DIR`` when it
+        is set, else a temporary cache for this call only; ``False``: the temporary one.
     progress : bool
         Show a tqdm progress bar.
     options : SolveOptions, optional
@@ -198,10 +202,17 @@ def sweep(
     Returns
     -------
     list of dict
-        One row per run: the params, ``algorithm``, ``T``, ``M``, ``dt``, ``status``
-        ("optimal", or why the run failed, with ``message``), the scalar metrics (NaN
-        for a failed run), ``solves`` and ``converged``.
+        One row per run, with the columns (in this order): the params; ``algorithm``;
+        ``T`` (s), ``M``, ``dt`` (s); ``status`` ("optimal", or why the run failed) and
+        ``message`` (the failure's text, else ""); the scalar metrics under the names of
+        :class:`ueejam.Metrics` (:data:`~ueejam.model.SUMMARY_KEYS`: ``average_speed`` m/s,
+        ``throughput_kbit`` and ``energy_efficiency`` physical, ``energy_j``,
+        ``table1_throughput_kbit`` and ``table1_energy_efficiency`` in Table I's convention,
+        ``delta_k_j``, ``max_residual``; NaN for a failed run); ``solves``, ``converged``
+        and ``from_cache`` (loaded from the cache, not solved, in this call).
     """
+    if isinstance(algorithms, str):
+        algorithms = (algorithms,)
     items = [({}, x) if isinstance(x, Scenario) else (dict(x[0]), x[1]) for x in scenarios]
     for _, s in items:
         if not isinstance(s, Scenario):
@@ -233,9 +244,9 @@ def _row(task: Task, result: tuple[Solution | None, str, str]) -> dict:
         "message": message,
     }
     if sol is None:
-        row.update({k: float("nan") for k in SUMMARY_KEYS}, solves=0, converged=False)
+        row.update({k: float("nan") for k in SUMMARY_KEYS}, solves=0, converged=False, from_cache=False)
     else:
-        row.update(sol.metrics.summary(), solves=sol.solves, converged=sol.converged)
+        row.update(sol.metrics.summary(), solves=sol.solves, converged=sol.converged, from_cache=sol.from_cache)
     return row
 
 

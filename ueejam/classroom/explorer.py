@@ -51,22 +51,22 @@ LIVE_DT = 2.0
 #: Slot lengths offered by the widget, as (label, seconds).
 DT_CHOICES = (("2 s (live)", 2.0), ("1 s", 1.0), ("0.5 s (the paper's; slow)", 0.5))
 #: Label of the physical energy efficiency, the one the explorer compares.
-EE_LABEL = SUMMARY_LABELS["ee_physical_kbit_per_j"]
+EE_LABEL = SUMMARY_LABELS["energy_efficiency"]
 #: Label of Table I's energy efficiency wherever the explorer shows it.
-TABLE1_LABEL = SUMMARY_LABELS["energy_efficiency_kbit_per_j"]
+TABLE1_LABEL = SUMMARY_LABELS["table1_energy_efficiency"]
 #: Columns of :meth:`Explorer.metrics_html`: key of :meth:`Explorer.metrics`, a short header
 #: (one line on a projector) and the header's tooltip. One EE column, the physical one;
 #: Table I's convention is in the EE cells' tooltips and the table's note.
 COLUMNS = {
     "label": ("design", "the algorithm that designed the trajectory"),
-    "ee_physical_kbit_per_j": ("EE (kbit/J)", f"{EE_LABEL}: kilobits delivered per joule, for any slot length"),
+    "energy_efficiency": ("EE (kbit/J)", f"{EE_LABEL}: kilobits delivered per joule, for any slot length"),
     "throughput_mbit": ("data (Mbit)", "throughput dt·ΣR, megabits delivered in the flight"),
     "energy_kj": ("energy (kJ)", "propulsion energy of the flight, eq. (9)"),
-    "average_speed_m_s": ("speed (m/s)", "average speed"),
+    "average_speed": ("speed (m/s)", "average speed"),
 }
 #: The column shown after the EE column when a jammer radius is > 0 (key, (header, tooltip)).
 WORST_COLUMN = (
-    "worst_ee_physical_kbit_per_j",
+    "worst_energy_efficiency",
     (
         "worst case",
         "worst-case EE (kbit/J): every jammer at the point of its disk nearest the UAV in "
@@ -75,11 +75,11 @@ WORST_COLUMN = (
 )
 #: Number formats of the columns in :meth:`Explorer.metrics_html` (the rest as text).
 _FORMATS = dict(
-    ee_physical_kbit_per_j="{:.4f}",
-    worst_ee_physical_kbit_per_j="{:.4f}",
+    energy_efficiency="{:.4f}",
+    worst_energy_efficiency="{:.4f}",
     throughput_mbit="{:.2f}",
     energy_kj="{:.1f}",
-    average_speed_m_s="{:.1f}",
+    average_speed="{:.1f}",
 )
 #: The options of the explorer's solves: the library's defaults (robust with a radius > 0).
 OPTIONS = SolveOptions()
@@ -432,25 +432,25 @@ class Explorer:
     def metrics(self) -> list[dict[str, Any]]:
         """One row per shown algorithm: ``algorithm``, the keys of :data:`COLUMNS` and of ``Metrics.summary()``.
 
-        ``ee_physical_kbit_per_j`` is the physical EE (``Metrics.ee_kbit_per_j``);
-        ``energy_efficiency_kbit_per_j`` is Table I's sum R / E (``Metrics.energy_efficiency``);
-        ``worst_ee_physical_kbit_per_j`` is the physical EE with the jammers at their worst
+        ``energy_efficiency`` is the physical EE (``Metrics.energy_efficiency``);
+        ``table1_energy_efficiency`` is Table I's sum R / E (``Metrics.table1_energy_efficiency``);
+        ``worst_energy_efficiency`` is the physical EE with the jammers at their worst
         points (``evaluate_worst_case``; equal to the EE with radius 0).
         """
         rows = []
         for alg, rec in self.records.items():
             sol, m = rec.solution, rec.solution.metrics
-            worst = evaluate_worst_case(sol.scenario, sol.q, sol.v, sol.a).ee_kbit_per_j
+            worst = evaluate_worst_case(sol.scenario, sol.q, sol.v, sol.a).energy_efficiency
             rows.append(
                 dict(
                     algorithm=alg,
                     label=LABELS[alg],
                     **m.summary(),
-                    throughput_mbit=m.throughput_bits / 1e6,
+                    throughput_mbit=m.throughput_kbit / 1e3,
                     energy_kj=m.energy_j / 1e3,
                     how=rec.how,
                     solve_s=rec.solution.wall_time,
-                    worst_ee_physical_kbit_per_j=worst,
+                    worst_energy_efficiency=worst,
                 )
             )
         return rows
@@ -469,21 +469,16 @@ class Explorer:
         head = "".join(f'<th {th} title="{html.escape(tip)}">{html.escape(h)}</th>' for h, tip in columns.values())
         body, rows = [], self.metrics()
         for row in rows:
-            tips = {
-                "ee_physical_kbit_per_j": f"{TABLE1_LABEL}, Table I's convention: "
-                f"{row['energy_efficiency_kbit_per_j']:.3f}"
-            }
+            tips = {"energy_efficiency": f"{TABLE1_LABEL}, Table I's convention: {row['table1_energy_efficiency']:.3f}"}
             cells = "".join(
                 f'<td {cell} title="{html.escape(tips.get(k, ""))}">'
                 f"{html.escape(_FORMATS.get(k, '{}').format(row[k]))}</td>"
                 for k in columns
             )
-            body.append(
-                f'<tr data-algorithm="{row["algorithm"]}" data-ee="{row["ee_physical_kbit_per_j"]!r}">{cells}</tr>'
-            )
+            body.append(f'<tr data-algorithm="{row["algorithm"]}" data-ee="{row["energy_efficiency"]!r}">{cells}</tr>')
         if not body:
             body.append(f'<tr><td colspan="{len(columns)}">no algorithm shown</td></tr>')
-        ee = {r["algorithm"]: r["ee_physical_kbit_per_j"] for r in rows}
+        ee = {r["algorithm"]: r["energy_efficiency"] for r in rows}
         meaning = f'<p class="ueejam-meaning">{html.escape(ee_sentence(ee))}.</p>' if ee else ""
         note = (
             f"EE is {html.escape(EE_LABEL)}: bits per joule, the same for any slot length. Table I prints "
@@ -615,7 +610,7 @@ def _columns(robust: bool) -> dict[str, tuple[str, str]]:
     out: dict[str, tuple[str, str]] = {}
     for key, column in COLUMNS.items():
         out[key] = column
-        if robust and key == "ee_physical_kbit_per_j":
+        if robust and key == "energy_efficiency":
             out[WORST_COLUMN[0]] = WORST_COLUMN[1]
     return out
 

@@ -99,13 +99,12 @@ def scenarios(setup: Figure5Setup) -> list[tuple[dict, Scenario]]:
 def run_figure5(
     setup: Figure5Setup, *, cache: ResultCache | None = None, jobs: int | None = None, progress: bool = False
 ) -> list[dict]:
-    """Solve every run of the figure; one row per run (see :func:`ueejam.sweep`).
+    """Solve every run of the figure; one row per run (see :func:`ueejam.sweep`, also for ``cache``).
 
     Each Max-EE row also gets ``start`` (the start that produced its trajectory) and
     ``guarantee_changed``: True when that start is a benchmark's solution, i.e. the
     guarantee of :func:`ueejam.solve` replaced what SCA from the named starts found.
     """
-    cache = cache if cache is not None else ResultCache()
     items = scenarios(setup)
     rows = sweep(items, FIGURE5_ALGORITHMS, cache=cache, jobs=jobs, progress=progress)
     by_params = {tuple(p.values()): s for p, s in items}
@@ -122,7 +121,7 @@ def _values(setup: Figure5Setup, panel: str) -> tuple[str, tuple]:
 
 
 def per_point(
-    rows: Sequence[dict], setup: Figure5Setup, panel: str, algorithm: str, key: str = "energy_efficiency_kbit_per_j"
+    rows: Sequence[dict], setup: Figure5Setup, panel: str, algorithm: str, key: str = "table1_energy_efficiency"
 ) -> list[list[float]]:
     """The values of ``key`` of every successful run, per grid value of ``panel``, in draw order."""
     by, values = _values(setup, panel)
@@ -136,7 +135,7 @@ def per_point(
     ]
 
 
-def statistics(rows: Sequence[dict], setup: Figure5Setup, key: str = "energy_efficiency_kbit_per_j") -> dict:
+def statistics(rows: Sequence[dict], setup: Figure5Setup, key: str = "table1_energy_efficiency") -> dict:
     """``{(panel, algorithm): (grid values, mean, standard deviation)}`` of ``key`` over the draws."""
     out = {}
     for panel in ("a", "b"):

@@ -35,7 +35,7 @@ class GridPoint:
 
     def ee(self, algorithm: str) -> float:
         """Physical EE (kbit/J) of ``algorithm``'s design here."""
-        return self.solutions[algorithm].metrics.ee_kbit_per_j
+        return self.solutions[algorithm].metrics.energy_efficiency
 
 
 def solve_jammer_grid(
@@ -56,7 +56,8 @@ def solve_jammer_grid(
         Jammer positions (m), one grid point each (at least two).
     algorithms : sequence of str
     cache : ResultCache, optional
-        Where solutions are kept (default: ``ResultCache()``, the on-disk default).
+        Where solutions are kept: the caching policy of :mod:`ueejam.cache` (default
+        ``$UEEJAM_CACHE_DIR`` when it is set).
     jobs : int, optional
         Processes (default: the machine's cores).
 
@@ -72,9 +73,7 @@ def solve_jammer_grid(
         raise ValueError(f"positions needs at least two jammer positions for a slider; got {len(positions)}")
     scenarios = [base.replace(jammers=(p,)) for p in positions]
     tasks = [Task(s, alg, {"jammer": p}) for p, s in zip(positions, scenarios) for alg in algorithms]
-    results = run_tasks(
-        tasks, cache=cache if cache is not None else ResultCache(), jobs=jobs, progress=False, desc="jammer grid"
-    )
+    results = run_tasks(tasks, cache=cache, jobs=jobs, progress=False, desc="jammer grid")
     for task, (sol, status, message) in zip(tasks, results):
         if sol is None:
             raise SolverError(f"{task.algorithm} with the jammer at {task.params['jammer']} failed: {message}", status)
@@ -135,3 +134,6 @@ def jammer_slider(points: Sequence[GridPoint], axis: int = 1, interval: int = 90
     anim = animation.FuncAnimation(fig, frame, frames=len(points), interval=interval, blit=False)
     plt.close(fig)
     return anim
+
+
+# ueejam metric names: issue 26

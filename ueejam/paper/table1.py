@@ -28,14 +28,14 @@ TABLE1_OPTIONS = dict(start="auto")
 #: only, with no guarantee (the straightforward strategy of ``python -m benchmarks solver``).
 AS_PRINTED = dict(strategy="algorithm1", start="straight", guarantee=False)
 #: Largest relative differences from the paper that the reproduction accepts.
-TOLERANCES = {"sum_throughput_kbit": 0.10, "energy_j": 0.20, "average_speed_m_s": 0.15}
+TOLERANCES = {"table1_throughput_kbit": 0.10, "energy_j": 0.20, "average_speed": 0.15}
 #: Table I's columns as (key in ``Metrics.summary()`` and the paper's CSV, heading).
 COLUMNS = tuple(
     (key, SUMMARY_LABELS[key])
-    for key in ("average_speed_m_s", "sum_throughput_kbit", "energy_j", "energy_efficiency_kbit_per_j")
+    for key in ("average_speed", "table1_throughput_kbit", "energy_j", "table1_energy_efficiency")
 )
 #: The physical EE, dt * sum R / E, shown beside Table I's columns (the paper does not give it).
-PHYSICAL_EE = "ee_physical_kbit_per_j"
+PHYSICAL_EE = "energy_efficiency"
 CASES = (1, 2, 3, 4)
 #: What :func:`check_table1` checks, in words.
 CHECKS = (
@@ -74,6 +74,8 @@ def run_table1(
 ) -> dict[tuple[str, int], Solution]:
     """Solve the 12 runs of Table I (in parallel, through the cache).
 
+    ``cache`` follows the caching policy of :mod:`ueejam.cache` (default ``$UEEJAM_CACHE_DIR``
+    when it is set, else a cache for this call only).
     ``option_values`` (fields of :class:`ueejam.SolveOptions`) change :data:`TABLE1_OPTIONS`.
 
     Returns
@@ -145,10 +147,10 @@ def check_table1(rows: list[dict]) -> list[str]:
                 failures.append(f"{name}: {key} differs from the paper by {d:+.1%} (allowed {tol:.0%})")
         if r["max_residual"] > FEASIBILITY_TOL:
             failures.append(f"{name}: eqs. (1)-(7) violated by {r['max_residual']:.1e} (relative)")
-        ours, paper = r["ours_energy_efficiency_kbit_per_j"], r["paper_energy_efficiency_kbit_per_j"]
+        ours, paper = r["ours_table1_energy_efficiency"], r["paper_table1_energy_efficiency"]
         if r["algorithm"] == "max-ee" and ours < paper:
             failures.append(f"{name}: EE {ours:.3f} below the paper's {paper:.3f}")
-    ee = "ours_energy_efficiency_kbit_per_j"
+    ee = "ours_table1_energy_efficiency"
     for k in CASES:
         a, b, c = (by[(alg, k)][ee] for alg in ("max-ee", "max-ee-no-jamming", "max-throughput"))
         if not a > b > c:
