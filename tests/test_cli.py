@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import ueejam
+from ueejam.cli import main
 from ueejam.model import SUMMARY_LABELS
 from ueejam.paper.table1 import TOLERANCES
 
@@ -49,11 +50,39 @@ def test_solve_a_scenario_file(tmp_path):
     res = run("solve", str(scen), "--algorithm", "max-ee", "--out", str(out), "--no-cache")
     assert res.returncode == 0, res.stderr
     assert all(label in res.stdout for label in SUMMARY_LABELS.values())
+    assert (
+        "solved in" in res.stdout and f"wrote {out}" in res.stdout and f"wrote {out.with_suffix('.json')}" in res.stdout
+    )
     traj = np.load(out)
     s = ueejam.Scenario.from_file(scen)
-    m = ueejam.evaluate(s, traj["q"], traj["v"], traj["a"])
-    assert f"{m.table1_energy_efficiency:.6g}" in res.stdout
+    m = ueejam.evaluate(s, traj["q"][1:], traj["v"], traj["a"])  # q[0] is the start point
+    assert f"{m.energy_efficiency:.6g}" in res.stdout and f"{m.table1_energy_efficiency:.6g}" in res.stdout
     assert m.max_residual < 1e-6
+
+
+def test_solve_with_overrides_and_algorithms_writes_records_that_reproduce_their_metrics(tmp_path, capsys):
+    scen = tmp_path / "case1.toml"
+    assert main(["scenario", "1"]) == 0
+    scen.write_text(capsys.readouterr().out)
+    settings = ["--set", "T=40", "--set", "dt=1", "--set", "start=straight", "--set", "guarantee=false"]
+    settings += ["--set", "scenario.start=[-500, 0]"]  # start is also a scenario field: a point
+    args = ["solve", str(scen), *settings, "--algorithm", "max-ee", "max-throughput", "--cache", str(tmp_path / "c")]
+    assert main([*args, "--out", str(tmp_path / "runs" / "short")]) == 0
+    text = capsys.readouterr().out
+    assert text.count("solved in") == 2 and text.count("start: straight") == 2
+    for alg in ("max-ee", "max-throughput"):
+        assert f"wrote {tmp_path / 'runs' / f'short-{alg}.npz'}" in text
+        rec = ueejam.read_solution(tmp_path / "runs" / f"short-{alg}.json")
+        assert rec.algorithm == alg and rec.scenario == ueejam.Scenario(T=40.0, dt=1.0)
+        assert rec.record["options"]["start"] == "straight"
+        np.testing.assert_allclose(rec.t, np.arange(41.0))
+        assert rec.q.shape == (41, 2) and tuple(rec.q[0]) == rec.scenario.start
+        assert rec.evaluate().summary() == pytest.approx(rec.metrics, rel=1e-12)  # the record reproduces itself
+        assert f"{rec.metrics['energy_efficiency']:.6g}" in text
+    assert main(args) == 0
+    assert capsys.readouterr().out.count("loaded from the cache") == 2  # and says so, with the original time
+    assert main(["solve", str(scen), "--set", "speed=3"]) == 2
+    assert "--set speed: not a scenario field (T, dt," in capsys.readouterr().err
 
 
 def test_cli_errors_are_clear(tmp_path):

@@ -11,6 +11,7 @@ from .initial import Trajectory, default_start, over_source, straight_line, trac
 from .model import Metrics, evaluate, evaluate_worst_case
 from .options import NAMED_STARTS, STRATEGIES, SolveOptions
 from .scenario import PAPER_CASES, Scenario, paper_case
+from .solution_file import SolutionFile, read_solution, write_solution
 from .subproblem import SolverError
 from .sweeps import random_jammers, sweep
 
@@ -31,16 +32,19 @@ __all__ = [
     "SolveOptions",
     "Solution",
     "SolverError",
+    "SolutionFile",
     "Trajectory",
     "default_start",
     "evaluate",
     "over_source",
     "paper_case",
     "random_jammers",
+    "read_solution",
     "resample",
     "solve",
     "straight_line",
     "sweep",
     "track",
     "evaluate_worst_case",
+    "write_solution",
 ]

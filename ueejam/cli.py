@@ -1,7 +1,7 @@
 """Command line: ``python -m ueejam COMMAND`` (or ``ueejam COMMAND``).
 
 - table1: reproduce Table I (12 runs at dt = 0.5 s), paper against ours; writes CSV, JSON, trajectories
-- solve: solve one scenario from a TOML or JSON file
+- solve: solve a scenario file (--set overrides) by one or more algorithms; write the records
 - scenario: print a Table I case as a scenario file
 - classroom: serve the classroom explorer to a class (``ueejam[explorer]``)
 
@@ -11,17 +11,21 @@ The benchmarks (solver, explorer, robust, channel, classroom) are ``python -m be
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 import time
+import tomllib
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
-from .algorithms import ALGORITHMS, solve
-from .cache import ResultCache, default_directory
+from .algorithms import ALGORITHMS
+from .cache import CACHE_ENV, resolve_cache, solve
 from .model import SUMMARY_LABELS
-from .options import NAMED_STARTS, STRATEGIES, SolveOptions
+from .options import NAMED_STARTS, STRATEGIES, SolveOptions, option_names, solve_options
 from .scenario import PAPER_CASES, Scenario, paper_case
+from .solution_file import write_solution
 
 
 def positive_int(text: str) -> int:
@@ -32,13 +36,58 @@ def positive_int(text: str) -> int:
     return value
 
 
-def _cache(args) -> ResultCache | None:
-    return None if args.no_cache else ResultCache(args.cache or default_directory())
+def _cache(args) -> str | bool | None:
+    """The ``cache=`` of a command under the caching policy of :mod:`ueejam.cache`: ``--cache DIR``, ``--no-cache``
+    (False), or None: ``$UEEJAM_CACHE_DIR`` when it is set."""
+    return False if args.no_cache else args.cache
 
 
 def _add_cache_args(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--cache", metavar="DIR", help=f"result cache directory (default {default_directory()})")
-    p.add_argument("--no-cache", action="store_true", help="do not read or keep cached results")
+    p.add_argument(
+        "--cache", metavar="DIR", help=f"keep and reuse results in DIR (default: ${CACHE_ENV} when it is set)"
+    )
+    p.add_argument(
+        "--no-cache", action="store_true", help=f"do not read or keep cached results (even with ${CACHE_ENV})"
+    )
+
+
+def parse_setting(text: str) -> tuple[str, Any]:
+    """``NAME=VALUE`` of ``--set``: VALUE read as a TOML value (``dt=1``, ``jammers=[[0, 0], [300, 800]]``,
+    ``guarantee=false``), else as a string (``start=straight``)."""
+    name, sep, value = text.partition("=")
+    name = name.strip()
+    if not sep or not name:
+        raise ValueError(f"--set takes NAME=VALUE (a scenario field or an option), got {text!r}")
+    try:
+        return name, tomllib.loads(f"value = {value.strip()}")["value"]
+    except tomllib.TOMLDecodeError:
+        return name, value.strip()
+
+
+def split_settings(settings: list[str]) -> tuple[dict[str, Any], dict[str, Any]]:
+    """``--set`` values as (scenario fields, options); an unknown name is a ValueError listing both.
+
+    ``start`` is both: a point (``start=[-500, 0]``) is the scenario's start, a name (``start=straight``)
+    the option; ``scenario.NAME=`` and ``options.NAME=`` say which.
+    """
+    fields = [f.name for f in dataclasses.fields(Scenario)]
+    scenario, options = {}, {}
+    for text in settings:
+        name, value = parse_setting(text)
+        where, _, bare = name.rpartition(".")
+        if where in ("scenario", "options"):
+            name = bare
+        elif name in fields and name in option_names():  # start: the option for names, the field for points
+            where = "options" if isinstance(value, str) or (value and isinstance(value[0], str)) else "scenario"
+        if name in fields and where != "options":
+            scenario[name] = value
+        elif name in option_names() and where != "scenario":
+            options[name] = value
+        else:
+            raise ValueError(
+                f"--set {name}: not a scenario field ({', '.join(fields)}) nor an option ({', '.join(option_names())})"
+            )
+    return scenario, options
 
 
 def cmd_table1(args) -> int:
@@ -53,6 +102,8 @@ def cmd_table1(args) -> int:
         f"\n{len(rows)} runs in {wall:.1f} s wall with {args.jobs or 'all'} job(s); convex solves per run: "
         + ", ".join(f"{r['algorithm']} {r['case']}: {r['solves']}" for r in rows)
     )
+    loaded = sum(sol.from_cache for sol in solutions.values())
+    print(f"{loaded} of {len(solutions)} runs loaded from the result cache, {len(solutions) - loaded} solved")
     for path in write_table1(args.out, rows, solutions)[:2]:
         print(f"wrote {path}")
     print(f"wrote {Path(args.out) / 'trajectories'}/<algorithm>-case<k>.npz")
@@ -65,35 +116,45 @@ def cmd_table1(args) -> int:
 
 
 def cmd_solve(args) -> int:
-    scenario = Scenario.from_file(args.scenario)
-    options = SolveOptions(strategy=args.strategy, start=args.start, robust=not args.no_robust)
-    cache = _cache(args)
-    t0 = time.perf_counter()
-    sol = (
-        cache.solve(scenario, args.algorithm, options=options)
-        if cache
-        else solve(scenario, args.algorithm, options=options)
-    )
-    wall = time.perf_counter() - t0
-    print(
-        f"{args.algorithm} on {args.scenario} (N = {scenario.N}, M = {scenario.M}): "
-        f"{sol.solves} convex solves, {wall:.1f} s, start: {sol.start}, converged: {sol.converged}"
-    )
-    for key, value in sol.metrics.summary().items():
-        print(f"  {SUMMARY_LABELS[key]:<28} {value:.6g}")
-    if np.any(scenario.jammer_radii > 0):  # jammers known within disks (beyond the paper)
-        from .model import evaluate_worst_case
-
-        worst = evaluate_worst_case(scenario, sol.q, sol.v, sol.a).table1_energy_efficiency
-        print(
-            f"  {'EE, jammers at their worst':<28} {worst:.6g}   "
-            f"(radii {', '.join(f'{r:g}' for r in scenario.jammer_radii)} m; "
-            f"{'robust design' if not args.no_robust else 'designed for the listed positions'})"
+    fields, values = split_settings(args.set or [])
+    scenario = Scenario.from_file(args.scenario).replace(**fields)
+    shortcuts = {"strategy": args.strategy, "start": args.start, "robust": False if args.no_robust else None}
+    options = solve_options(**{**{k: v for k, v in shortcuts.items() if v is not None}, **values})
+    cache = resolve_cache(_cache(args))  # one cache (or none) for every algorithm
+    algorithms = list(dict.fromkeys(args.algorithm or ["max-ee"]))
+    for algorithm in algorithms:
+        t0 = time.perf_counter()
+        sol = solve(scenario, algorithm, options=options, cache=cache if cache is not None else False)
+        wall = time.perf_counter() - t0
+        how = (
+            f"loaded from the cache in {wall:.1f} s (solved earlier in {sol.wall_time:.1f} s)"
+            if sol.from_cache
+            else f"solved in {wall:.1f} s"
         )
-    if args.out:
-        np.savez(args.out, q=sol.q, v=sol.v, a=sol.a)
-        print(f"wrote {args.out}")
+        print(
+            f"{algorithm} on {args.scenario} (N = {scenario.N}, M = {scenario.M}): {how}, "
+            f"{sol.solves} convex solves, start: {sol.start}, converged: {sol.converged}"
+        )
+        for key, value in sol.metrics.summary().items():
+            print(f"  {SUMMARY_LABELS[key]:<30} {value:.6g}")
+        if np.any(scenario.jammer_radii > 0):  # jammers known within disks (beyond the paper)
+            worst = sol.worst_case_metrics.energy_efficiency
+            print(
+                f"  {'EE, jammers at their worst':<30} {worst:.6g}   "
+                f"(kbit/J; radii {', '.join(f'{r:g}' for r in scenario.jammer_radii)} m; "
+                f"{'robust design' if options.robust else 'designed for the listed positions'})"
+            )
+        if args.out:
+            out = Path(args.out) if len(algorithms) == 1 else _per_algorithm(Path(args.out), algorithm)
+            for path in write_solution(sol, out):
+                print(f"  wrote {path}")
     return 0
+
+
+def _per_algorithm(path: Path, algorithm: str) -> Path:
+    """``runs/x.npz`` -> ``runs/x-max-ee`` (the files of one algorithm of several)."""
+    stem = path.with_suffix("") if path.suffix in (".npz", ".json") else path
+    return stem.with_name(f"{stem.name}-{algorithm}")
 
 
 def cmd_scenario(args) -> int:
@@ -120,12 +181,32 @@ def main(argv: list[str] | None = None) -> int:
     _add_cache_args(p)
     p.set_defaults(func=cmd_table1)
 
-    p = sub.add_parser("solve", help="solve one scenario from a TOML or JSON file")
+    p = sub.add_parser(
+        "solve",
+        help="solve a scenario file (with --set overrides) by one or more algorithms; write the records",
+        description="Solve the scenario of a TOML or JSON file, with fields and options changed by --set, by "
+        "each algorithm given; print the metrics (and where each result came from) and, with --out, write "
+        "each solution as FILE.npz (t, q with the start point, v, a, rate_bps, power_w) and FILE.json "
+        "(scenario, options, metrics): ueejam.read_solution reads them back.",
+    )
     p.add_argument("scenario", help="scenario file (.toml or .json); see `python -m ueejam scenario`")
-    p.add_argument("--algorithm", choices=ALGORITHMS, default="max-ee")
-    p.add_argument("--strategy", choices=STRATEGIES, default=SolveOptions().strategy)
-    p.add_argument("--start", choices=("auto", *NAMED_STARTS), default=SolveOptions().start)
-    p.add_argument("--out", metavar="FILE.npz", help="write the trajectory (arrays q, v, a)")
+    p.add_argument(
+        "--algorithm", choices=ALGORITHMS, nargs="+", metavar="ALG", help=f"one or more of {', '.join(ALGORITHMS)}"
+    )
+    p.add_argument(
+        "--set",
+        action="append",
+        metavar="NAME=VALUE",
+        help="change a scenario field or an option of ueejam.solve, e.g. --set dt=1 --set start=straight "
+        "--set 'jammers=[[0, 0], [300, 800]]' (repeatable; VALUE is read as TOML)",
+    )
+    p.add_argument("--strategy", choices=STRATEGIES, default=None, help="the option strategy (as --set strategy=)")
+    p.add_argument("--start", choices=("auto", *NAMED_STARTS), default=None, help="the option start (as --set start=)")
+    p.add_argument(
+        "--out",
+        metavar="FILE",
+        help="write FILE.npz and FILE.json (with several algorithms FILE-<algorithm>.npz and .json)",
+    )
     p.add_argument(
         "--no-robust",
         action="store_true",
