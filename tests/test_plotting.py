@@ -85,7 +85,33 @@ def test_shared_legend_lists_each_label_once(book_style, small):
         assert ax.get_legend() is None
     leg = plotting.shared_legend(fig, axes)
     labels = [t.get_text() for t in leg.get_texts()]
-    assert labels.count("Max EE") == 1 and "jammers" in labels
+    assert labels.count("Max EE") == 1 and "jammer (0.1 W)" in labels
+
+
+def test_trajectories_show_jammer_powers_and_disks_and_dash_every_line(book_style):
+    s = ueejam.Scenario(T=60.0, dt=1.0, jammers=[(0, 0), (300, 800)], P_m=[0.1, 0.5], jammer_radius=80.0)
+    q = ueejam.straight_line(s).q
+    ax = plotting.plot_trajectories(s, {"max-ee": q, "design A": q + 10, "design B": q + 20})
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert {"jammer 1 (0.1 W)", "jammer 2 (0.5 W)", "jammer within 80 m", "design A", "Max EE"} <= set(labels)
+    dashes = [line.get_linestyle() for line in ax.get_lines()[:3]]
+    assert len(set(dashes)) == 3  # three dash patterns: apart in grayscale
+
+
+def test_plot_sweep_draws_a_metric_against_the_swept_field(book_style):
+    rows = [
+        {"P": p, "algorithm": alg, "energy_efficiency": p * k}
+        for p in (0.3, 0.1, 0.2)
+        for k, alg in ((1, "max-ee"), (2, "x"))
+    ]
+    rows.append({"P": 0.4, "algorithm": "x", "energy_efficiency": float("nan")})  # a failed run is left out
+    ax = plotting.plot_sweep(rows, "P")
+    (ee, x) = ax.get_lines()
+    assert list(ee.get_xdata()) == [0.1, 0.2, 0.3] and list(x.get_ydata()) == pytest.approx([0.2, 0.4, 0.6])
+    assert ee.get_linestyle() != x.get_linestyle()
+    assert ax.get_ylabel() == "EE dt·ΣR/E (kbit/J)"
+    with pytest.raises(ValueError, match=r"column 'speed' is not in the rows; they have P, algorithm"):
+        plotting.plot_sweep(rows, "P", "speed")
 
 
 def test_animation_frames_have_room_for_their_titles_and_record_text_size(book_style, small):

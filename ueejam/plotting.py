@@ -41,6 +41,17 @@ STYLE = {
     "max-throughput": dict(color="tab:blue", label="Max Throughput", lw=1.2, ls="-."),
 }
 
+#: Line styles of other lines (a researcher's own designs, a sweep's series): a dash pattern each.
+LINE_STYLES = (  # none of them the solid, dashed or dash-dotted lines of STYLE
+    dict(color="black", lw=1.6, ls=":"),
+    dict(color="tab:orange", lw=1.6, ls=(0, (8, 2))),
+    dict(color="tab:purple", lw=1.6, ls=(0, (5, 1, 1, 1, 1, 1))),
+    dict(color="tab:brown", lw=1.6, ls=(0, (1, 3))),
+    dict(color="tab:gray", lw=1.6, ls=(0, (10, 3, 3, 3))),
+    dict(color="tab:olive", lw=1.6, ls=(0, (3, 1))),
+)
+#: Markers of jammers with different powers, one each.
+JAMMER_MARKERS = ("X", "P", "D", "v", "*", "h")
 
 #: Width (px) of the book's content column at a 1280 px browser window (sphinx-book-theme).
 COLUMN_PX = 688
@@ -226,8 +237,16 @@ def plot_nodes(scenario: Scenario, ax=None, legend: bool = True):
     s = scenario
     ax.plot(*s.source, marker="^", ms=11, color="black", ls="none", label="source $s$", zorder=5)
     if s.M:
-        jam = s.jammer_array
-        ax.plot(jam[:, 0], jam[:, 1], marker="X", ms=11, color="tab:purple", ls="none", label="jammers", zorder=5)
+        jam, powers = s.jammer_array, s.jammer_powers
+        if np.all(powers == powers[0]):  # one power: one legend entry
+            label = f"jammers ({powers[0]:.3g} W)" if s.M > 1 else f"jammer ({powers[0]:.3g} W)"
+            ax.plot(jam[:, 0], jam[:, 1], marker="X", ms=11, color="tab:purple", ls="none", label=label, zorder=5)
+        else:  # each jammer its power and its own marker (told apart without colour)
+            for m, (xy, power) in enumerate(zip(jam, powers)):
+                marker = JAMMER_MARKERS[m % len(JAMMER_MARKERS)]
+                ax.plot(
+                    *xy, marker=marker, ms=11, color="tab:purple", ls="none", label=f"jammer {m + 1} ({power:.3g} W)"
+                )
     ax.plot(*s.start, marker="o", ms=8, color="tab:gray", ls="none", label="start", zorder=5)
     ax.plot(*s.end, marker="s", ms=8, color="tab:gray", ls="none", label="end", zorder=5)
     ax.set_xlabel("x (m)")
@@ -278,20 +297,48 @@ def plot_system(scenario: Scenario, ax=None, q: np.ndarray | None = None):
     return ax
 
 
+def line_style(key: str, k: int = 0) -> dict:
+    """Line ``key``'s style: :data:`STYLE` for an algorithm, else the k-th of :data:`LINE_STYLES`, labelled ``key``.
+
+    Every style has its own dash pattern, so lines stay apart in grayscale.
+    """
+    return STYLE.get(key) or dict(label=str(key), **LINE_STYLES[k % len(LINE_STYLES)])
+
+
 def plot_trajectories(
-    scenario: Scenario, solutions: Mapping[str, object], ax=None, title: str | None = None, legend: bool = True
+    scenario: Scenario,
+    solutions: Mapping[str, object],
+    ax=None,
+    title: str | None = None,
+    legend: bool = True,
+    disks: bool = True,
 ):
-    """Figures 2 and 4: trajectories (``{algorithm: Solution or q array}``) over the nodes.
+    """Figures 2 and 4: trajectories (``{name: Solution or q array}``) over the nodes.
 
-    Each path is drawn from the start point through q[1..N].
-
-    ``legend=False`` leaves the legend out, for panels that share one (:func:`shared_legend`).
+    Parameters
+    ----------
+    scenario : Scenario
+        Its nodes are drawn, jammers with their powers in the legend.
+    solutions : mapping
+        ``{name: Solution or (N, 2) array q}``; each path is drawn from the start point
+        through q[1..N]. An algorithm's name takes its style of :data:`STYLE`, any other
+        name the next of :data:`LINE_STYLES` (a dash pattern each, for grayscale).
+    ax : matplotlib Axes, optional
+    title : str, optional
+    legend : bool
+        False leaves the legend out, for panels that share one (:func:`shared_legend`).
+    disks : bool
+        Shade each jammer's position-error disk (``scenario.jammer_radius`` > 0), in the legend.
     """
     ax = _ax(ax, aspect=0.95, share=0.8)
-    for alg, sol in solutions.items():
+    others = 0
+    for name, sol in solutions.items():
         path = _path(scenario, getattr(sol, "q", sol))
-        style = STYLE.get(alg, dict(label=str(alg)))
+        style = line_style(name, others)
+        others += name not in STYLE
         ax.plot(path[:, 0], path[:, 1], **style)
+    if disks and np.any(scenario.jammer_radii > 0):
+        plot_jammer_disks(scenario, ax)
     plot_nodes(scenario, ax, legend=False)
     if legend:
         ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2)
@@ -482,9 +529,11 @@ def plot_jammer_disks(scenario: Scenario, ax=None, radius: float | Sequence[floa
     s = scenario
     radii = s.jammer_radii if radius is None else np.broadcast_to(np.asarray(radius, dtype=float), (s.M,))
     kw = dict(color="tab:purple", alpha=0.15, lw=1.0, zorder=1) | style
+    drawn = radii[radii > 0]
+    label = f"jammer within {drawn[0]:g} m" if drawn.size and np.all(drawn == drawn[0]) else "jammer within its disk"
     for m, (centre, r) in enumerate(zip(s.jammer_array, radii)):
         if r > 0:
-            ax.add_patch(Circle(tuple(centre), r, label="jammer disks" if m == 0 else None, **kw))
+            ax.add_patch(Circle(tuple(centre), r, label=label if m == np.argmax(radii > 0) else None, **kw))
     ax.autoscale_view()
     return ax
 
@@ -503,3 +552,51 @@ def ee_sentence(ee: Mapping[str, float], best: str = "max-ee", other: str = "max
     if other in ee and ee[other] > 0:
         text += f", {ee[best] / ee[other]:.1f} times {LABELS[other]}"
     return text
+
+
+def plot_sweep(
+    rows: Sequence[Mapping],
+    x: str,
+    y: str = "energy_efficiency",
+    ax=None,
+    by: str = "algorithm",
+    title: str | None = None,
+):
+    """A metric of a sweep against the swept field: one line per ``by`` value (default: per algorithm).
+
+    Parameters
+    ----------
+    rows : sequence of dict
+        Rows of :func:`ueejam.sweep` (or any with the columns ``x``, ``y`` and ``by``).
+    x : str
+        The swept column (a params key of the sweep, or ``T``, ``M``, ``dt``).
+    y : str
+        A metric column (default the physical EE), labelled by :data:`ueejam.model.SUMMARY_LABELS`.
+    by : str
+        The column whose values are the lines; algorithms take their :data:`STYLE`, others
+        :data:`LINE_STYLES`. Each line has markers and a dash pattern of its own.
+    title : str, optional
+
+    Failed runs (NaN in ``y``) are left out. Raises ValueError naming a missing column.
+    """
+    rows = list(rows)
+    for column in (x, y, by):
+        if rows and column not in rows[0]:
+            raise ValueError(f"column {column!r} is not in the rows; they have {', '.join(rows[0])}")
+    ax = _ax(ax)
+    series: dict = {}
+    for r in rows:
+        if not np.isnan(float(r[y])):
+            series.setdefault(r[by], []).append((float(r[x]), float(r[y])))
+    others = 0
+    for key, points in series.items():
+        style = line_style(key, others)
+        others += key not in STYLE
+        xs, ys = np.array(sorted(points)).T
+        ax.plot(xs, ys, marker="o", ms=4, **style)
+    ax.set_xlabel(x)
+    ax.set_ylabel(model.SUMMARY_LABELS.get(y, y))
+    ax.legend(loc="best")
+    if title:
+        ax.set_title(title)
+    return ax
