@@ -137,7 +137,8 @@ class Solution:
     options : SolveOptions
         The options as they applied to this run (:func:`~ueejam.algorithms.effective_options`).
     candidates : tuple of (str, float)
-        For multi-start runs, each start's label and the EE (or throughput) it reached.
+        For multi-start runs, each start's label and the objective it reached: Table I's
+        EE, the objective (24) (``Metrics.table1_energy_efficiency``), or the throughput.
     wall_time : float
         Seconds for the whole call.
     total_solves, total_solver_time : int, float

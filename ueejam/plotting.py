@@ -600,3 +600,4 @@ def plot_sweep(
     if title:
         ax.set_title(title)
     return ax
+# ueejam metric names: issue 26
