@@ -142,4 +142,6 @@ def test_animation_bundle_has_a_still_for_print(book_style, small):
     assert float(img.info[plotting.TEXT_PX_KEY]) >= plotting.MIN_TEXT_PX
     with pytest.raises(ValueError, match=r"still must be a frame index in \[-3, 2\]; got 3"):
         plotting.animation_bundle(anim, still=3)
+
+
 # ueejam metric names: issue 26

@@ -220,6 +220,9 @@ def test_robust_design_is_better_in_the_worst_case_and_never_below_the_robust_be
     fine = [it.true_objective for it in robust.history if it.dt == s.dt]
     assert all(b >= a * (1 - 1e-9) for a, b in zip(fine, fine[1:]))
     assert robust.metrics.max_residual < 1e-6
+    for sol in (robust, paper):  # a solution carries the worst case it was (or was not) designed for
+        assert sol.worst_case_metrics.summary() == ueejam.evaluate_worst_case(s, sol.q, sol.v, sol.a).summary()
+        assert sol.worst_case_metrics.table1_energy_efficiency == worst["robust" if sol is robust else "paper"]
 
 
 @pytest.fixture(scope="module")
@@ -305,7 +308,7 @@ def test_cli_solve_reads_jammer_radius_from_the_scenario_file(tmp_path):
     )
     assert res.returncode == 0, res.stderr
     traj = np.load(out)
-    worst = ueejam.evaluate_worst_case(s, traj["q"], traj["v"], traj["a"]).table1_energy_efficiency
+    worst = ueejam.evaluate_worst_case(s, traj["q"][1:], traj["v"], traj["a"]).energy_efficiency  # q[0]: the start
     assert "EE, jammers at their worst" in res.stdout and f"{worst:.6g}" in res.stdout
     assert "radii 80 m; robust design" in res.stdout
 
