@@ -229,4 +229,6 @@ def main(argv: list[str] | None = None) -> int:
     except (ValueError, OSError, RuntimeError) as exc:  # bad input, files, and solver failures (with status)
         print(f"error: {exc}", file=sys.stderr)
         return 2
+
+
 # ueejam metric names: issue 26

@@ -600,4 +600,6 @@ def plot_sweep(
     if title:
         ax.set_title(title)
     return ax
+
+
 # ueejam metric names: issue 26

@@ -41,7 +41,7 @@ from ..algorithms import (
 )
 from ..model import SUMMARY_LABELS, evaluate_worst_case
 from ..options import SolveOptions
-from ..plotting import ee_sentence, plot_jammer_disks, plot_speeds, plot_trajectories, shared_legend, style
+from ..plotting import ee_sentence, plot_speeds, plot_trajectories, shared_legend, style
 from ..scenario import Scenario
 from ..subproblem import SolverError
 from .worker import Superseded
@@ -521,8 +521,7 @@ class Explorer:
                 results,
                 ax_map,
                 title=f"T = {scenario.T:g} s, dt = {scenario.dt:g} s\n{jammers}{power}{radius}",
-            )
-            plot_jammer_disks(scenario, ax_map)
+            )  # its disks too, when a radius is > 0
             _frame_map(ax_map, scenario, results.values())
         if results:
             plot_speeds(results, ax_speed, title="speed profile")
