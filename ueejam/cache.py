@@ -266,9 +266,9 @@ def solve(
 ) -> Solution:
     """Design the UAV trajectory with one of the paper's three algorithms, through the cache policy.
 
-    :func:`ueejam.algorithms.solve` (every argument, see there and :class:`ueejam.SolveOptions`),
-    read from and kept in the result cache that :func:`resolve_cache` gives for ``cache``:
-    by default ``$UEEJAM_CACHE_DIR`` when it is set, else no cache (module docstring).
+    ``ueejam.algorithms.solve`` (every argument, see there and :class:`ueejam.SolveOptions`),
+    read from and kept in the result cache that :func:`~ueejam.cache.resolve_cache` gives for ``cache``:
+    by default ``$UEEJAM_CACHE_DIR`` when it is set, else no cache (the policy of :mod:`ueejam.cache`).
 
     Parameters
     ----------
@@ -281,7 +281,7 @@ def solve(
     callback : callable, optional
         ``callback(iteration, trajectory)`` after every outer iteration (not cached).
     cache : ResultCache, path, bool or None
-        See :func:`resolve_cache`; ``False`` always solves.
+        See :func:`~ueejam.cache.resolve_cache`; ``False`` always solves.
     **option_values
         Fields of :class:`ueejam.SolveOptions`: ``solve(s, "max-ee", start="straight", mu=1e-4)``.
 

@@ -248,7 +248,7 @@ class Metrics:
 
 
 #: The keys of :meth:`ueejam.Metrics.summary` (and the metric columns of :func:`ueejam.sweep`): the names of
-#: the scalar attributes of :class:`~ueejam.model.Metrics`, units in :data:`SUMMARY_LABELS`.
+#: the scalar attributes of :class:`ueejam.Metrics`, units in :data:`SUMMARY_LABELS`.
 SUMMARY_KEYS = (
     "average_speed",
     "throughput_kbit",

@@ -184,7 +184,7 @@ def sweep(
     scenarios : iterable of Scenario, or of (params, Scenario)
         ``params`` (a mapping, e.g. ``{"M": 2, "draw": 7}``) become columns of the table.
     algorithms : str or sequence of str
-        One name of :data:`ueejam.ALGORITHMS` (``"max-ee"``) or several (default: all three).
+        One name of :data:`~ueejam.algorithms.ALGORITHMS` (``"max-ee"``) or several (default: all three).
     executor : concurrent.futures.Executor, optional
         Default: a process pool with ``jobs`` workers (default: the machine's cores).
         For a dask.distributed cluster, pass ``client.get_executor()``.
