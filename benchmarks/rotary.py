@@ -38,7 +38,7 @@ def run_bench_rotary(cases: tuple[int, ...] = (1, 2, 3, 4), dt: float = 2.0) -> 
             walls[aircraft] = wall
             print(
                 f"{case:>4} {aircraft:<12} {wall:>9.2f} {sol.total_solves:>7} {sol.total_solver_time:>11.2f} "
-                f"{sol.metrics.ee_kbit_per_j:>23.4f} {sol.converged!s:>10}",
+                f"{sol.metrics.energy_efficiency:>23.4f} {sol.converged!s:>10}",
                 flush=True,
             )
         ratio = walls["rotary-wing"] / walls["fixed-wing"]

@@ -148,7 +148,7 @@ def test_subproblem_energy_bounds_the_true_energy_and_is_tight_at_the_point(shor
     start = initial.hover_source(short.without_jammers())
     point = subproblem.ExpansionPoint.at(short, start.q, start.v)
     sp = subproblem.build(short, point)
-    lam = ueejam.evaluate(short, start.q, start.v, start.a).energy_efficiency
+    lam = ueejam.evaluate(short, start.q, start.v, start.a).table1_energy_efficiency
     sol = sp.solve(lam)
     assert sol.objective >= -1e-6  # the expansion point is feasible with F = 0
     assert sol.denominator >= model.energy(short, sol.v, sol.a) * (1 - 1e-6)  # E~ >= E_UAV
@@ -184,12 +184,12 @@ def test_short_rotary_solves_are_feasible(short, algorithm):
 def test_no_jammer_design_beats_the_hover_and_straight_references(short):
     s = short.without_jammers()
     refs = initial.no_jammer_references(s)
-    ref_ee = {k: ueejam.evaluate(s, t.q, t.v, t.a).energy_efficiency for k, t in refs.items()}
+    ref_ee = {k: ueejam.evaluate(s, t.q, t.v, t.a).table1_energy_efficiency for k, t in refs.items()}
     for t in refs.values():
         assert ueejam.evaluate(s, t.q, t.v, t.a).max_residual <= 1e-6
     sol = ueejam.solve(s, "max-ee")
     assert sol.metrics.max_residual <= 1e-6
-    assert sol.metrics.energy_efficiency >= max(ref_ee.values()) * (1 - 1e-9)
+    assert sol.metrics.table1_energy_efficiency >= max(ref_ee.values()) * (1 - 1e-9)
 
 
 @pytest.mark.parametrize("case", [1, 2, 3, 4])
@@ -199,9 +199,9 @@ def test_table1_rotary_max_ee_is_feasible_and_beats_every_reference(case):
     sol = ueejam.solve(s, "max-ee", benchmarks=list(bench.values()))
     assert sol.metrics.max_residual <= 1e-6
     refs = initial.no_jammer_references(s)
-    others = [b.metrics.energy_efficiency for b in bench.values()]
-    others += [ueejam.evaluate(s, t.q, t.v, t.a).energy_efficiency for t in refs.values()]
-    assert sol.metrics.energy_efficiency >= max(others) * (1 - 1e-9)
+    others = [b.metrics.table1_energy_efficiency for b in bench.values()]
+    others += [ueejam.evaluate(s, t.q, t.v, t.a).table1_energy_efficiency for t in refs.values()]
+    assert sol.metrics.table1_energy_efficiency >= max(others) * (1 - 1e-9)
 
 
 def test_aircraft_hook_is_the_only_difference_in_the_subproblem(short):

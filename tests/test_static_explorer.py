@@ -27,7 +27,7 @@ def test_each_grid_point_holds_the_solve_of_its_jammer(points, tmp_path):
     for p in points:
         assert p.scenario.jammers == (p.jammer,) and set(p.solutions) == set(ueejam.ALGORITHMS)
         ref = ueejam.solve(p.scenario, "max-throughput")
-        assert p.ee("max-throughput") == pytest.approx(ref.metrics.ee_kbit_per_j, rel=1e-9)
+        assert p.ee("max-throughput") == pytest.approx(ref.metrics.energy_efficiency, rel=1e-9)
     # the same design scores differently under another jammer: the grid re-evaluates it
     assert points[0].ee("max-ee-no-jamming") != points[1].ee("max-ee-no-jamming")
 

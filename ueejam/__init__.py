@@ -5,15 +5,16 @@ UAV-Enabled Communication Under Malicious Jamming", IEEE Wireless Communications
 Letters 10(2), 2021.
 """
 
-from .algorithms import ALGORITHMS, BENCHMARKS, LABELS, Iteration, Solution, solve
+from .algorithms import ALGORITHMS, BENCHMARKS, LABELS, Iteration, Solution
 from .algorithms import resample as resample  # plumbing: importable, not in __all__
-from .cache import ResultCache
+from .cache import ResultCache, solve
 from .initial import Trajectory, default_start, hover, loiter, over_source, straight_line
 from .initial import track as track  # plumbing
 from .model import Metrics, evaluate, evaluate_worst_case
 from .options import NAMED_STARTS as NAMED_STARTS  # plumbing
 from .options import STRATEGIES, SolveOptions
 from .scenario import PAPER_CASES, Scenario, paper_case
+from .solution_file import SolutionFile, read_solution, write_solution
 from .subproblem import SolverError
 from .sweeps import random_jammers, sweep
 
@@ -35,6 +36,7 @@ __all__ = [
     "SolveOptions",
     "Solution",
     "SolverError",
+    "SolutionFile",
     "Trajectory",
     "default_start",
     "evaluate",
@@ -44,7 +46,9 @@ __all__ = [
     "over_source",
     "paper_case",
     "random_jammers",
+    "read_solution",
     "solve",
     "straight_line",
     "sweep",
+    "write_solution",
 ]

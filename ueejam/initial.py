@@ -495,7 +495,7 @@ def loiter(
             legs = (_Leg.of(D1, W, U, a_t), _Leg.of(D2, W, U, a_t))
             q, v, a = _loiter_reference(s, c, r, sign, th_in, arc, legs)
             m = model.evaluate(s, q, v, a)
-            score = m.energy_efficiency if objective == "ee" else m.sum_throughput_kbit
+            score = m.table1_energy_efficiency if objective == "ee" else m.table1_throughput_kbit
             if score > best_score:
                 best, best_score = (q, v), score
         laps += 1
@@ -720,7 +720,7 @@ def best_straight(scenario: Scenario) -> Trajectory:
         candidates.append(hover_path(s, foot, V, label=f"straight at {V:.3g} m/s"))
     if not candidates:
         raise ValueError("no straight flight from start to end exists for this scenario")
-    ee = [model.evaluate(s, c.q, c.v, c.a).energy_efficiency for c in candidates]
+    ee = [model.evaluate(s, c.q, c.v, c.a).table1_energy_efficiency for c in candidates]
     return candidates[int(np.argmax(ee))]
 
 
