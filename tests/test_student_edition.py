@@ -26,6 +26,8 @@ from notebook_support import ROOT
 
 #: A line of a solution long enough to be found only where the solution is shown.
 MIN_SNIPPET = 24
+pytestmark = pytest.mark.notebook  # it builds the book
+
 #: Roles, math, inline code and markup characters: what a page shows differently from its source.
 MARKUP = re.compile(r"\{[^}]*\}`[^`]*`|\$[^$]*\$|`[^`]*`|\[[^]]*\]\([^)]*\)|[{}$`*\\<>&|#\[\]]|^\s*(?:-|\d+\.)\s")
 OPEN_FENCE = re.compile(r"^(`{3,}|:{3,})\{(exercise|solution|solution-start|solution-end)\}\s*(\S*)")
@@ -81,7 +83,9 @@ def exercises_and_solutions(page: str) -> tuple[list[str], list[list[str]]]:
             elif name == "solution-end":
                 solutions.append(gated)
                 gated = None
-    return labels, [[line for line in sol if line.strip() not in outside] for sol in solutions]
+    # a line that also stands outside the solutions (a skeleton's line with its comment, say) is not solution text
+    shown = [o for o in outside if o]
+    return labels, [[line for line in sol if not any(line.strip() in o for o in shown)] for sol in solutions]
 
 
 def snippets(lines: list[str]) -> list[str]:
