@@ -298,6 +298,24 @@ def test_app_shows_the_library_message_and_keeps_the_last_result(app):
     assert app.figure.value == png and app.metrics.value == table
 
 
+def test_the_flight_time_slider_offers_whole_slots_of_the_slot_length(app):
+    assert (app.T.min, app.T.step) == (DT, DT) and app.T.max % DT == 0
+    app.T.value = T + 5  # typed between two slots of 2 s: the nearer slot (half a slot rounds up), never refused
+    assert app.T.value == T + 6
+    assert app.wait(TIMEOUT) and app.state == "ready", app.message
+    assert app.explorer.shown_scenario.T == T + 6
+    app.dt.value = 1.0
+    assert (app.T.min, app.T.step) == (1.0, 1.0)
+    app.T.value = T + 4.6
+    assert app.T.value == T + 5
+    assert app.wait(TIMEOUT) and app.state == "ready", app.message
+    assert (app.explorer.shown_scenario.T, app.explorer.shown_scenario.dt) == (T + 5, 1.0)
+    app.dt.value = DT  # 65 s is not a whole number of 2 s slots: T moves to 66 s with it
+    assert (app.T.value, app.T.min, app.T.step) == (T + 6, DT, DT)
+    assert app.wait(TIMEOUT) and app.state == "ready", app.message
+    assert (app.explorer.shown_scenario.T, app.explorer.shown_scenario.dt) == (T + 6, DT)
+
+
 def test_app_adds_and_removes_jammers(app):
     ee0 = ee_of(app.explorer)["max-ee"]
     app.add_jammer_button.click()

@@ -15,6 +15,7 @@ names of :mod:`ueejam.explorer` and :mod:`ueejam.worker` are importable from her
 from __future__ import annotations
 
 import html
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -45,6 +46,8 @@ __all__ = [
 ]
 
 
+#: The flight-time slider's high end (s; a multiple of every slot length offered, :data:`DT_CHOICES`).
+T_SLIDER_MAX_S = 400.0
 #: How each result was obtained (``SolveRecord.how``), in plain words for the status line.
 PLAIN_HOW = {
     "cold": "solved from scratch",
@@ -115,11 +118,13 @@ class ExplorerApp:
         self._want_cold = False
         self._state, self._message = "idle", ""
         slider = dict(continuous_update=False, style={"description_width": "70px"}, layout={"width": "330px"})
+        # whole slots only: the slider's step and low end are the slot length (:meth:`_on_dt`), and a typed
+        # value between two slots is moved to the nearer one (:meth:`_on_T`) before anything is solved
         self.T = widgets.FloatSlider(
-            value=float(ex.T),
-            min=2.0,
-            max=max(400.0, float(ex.T)),
-            step=2.0,
+            value=whole_slots(float(ex.T), float(ex.dt)),
+            min=float(ex.dt),
+            max=max(T_SLIDER_MAX_S, whole_slots(float(ex.T), float(ex.dt))),
+            step=float(ex.dt),
             description="T (s)",
             readout_format=".0f",
             **slider,
@@ -154,10 +159,10 @@ class ExplorerApp:
             for alg in ALGORITHMS
         }
         self.jammer_rows = widgets.VBox()
-        self.add_jammer_button = widgets.Button(description="add jammer", icon="plus", layout={"width": "auto"})
+        # the buttons are words, no icons: an icon is FontAwesome's, which the app's page does not load
+        self.add_jammer_button = widgets.Button(description="+ add jammer", layout={"width": "auto"})
         self.cold_button = widgets.Button(
             description="solve from scratch",
-            icon="refresh",
             layout={"width": "auto"},
             tooltip="a cold solve instead of a warm start from the previous result",
         )
@@ -181,8 +186,8 @@ class ExplorerApp:
             box.add_class(f"ueejam-show-{alg}")
         self._rebuild_jammer_rows()
 
-        self.T.observe(lambda c: self._changed(T=c.new), "value")
-        self.dt.observe(lambda c: self._changed(dt=c.new), "value")
+        self.T.observe(self._on_T, "value")
+        self.dt.observe(self._on_dt, "value")
         self.P_m.observe(lambda c: self._changed(P_m=c.new), "value")
         self.jammer_radius.observe(lambda c: self._changed(jammer_radius=c.new), "value")
         for box in self.algorithm_boxes.values():
@@ -258,6 +263,25 @@ class ExplorerApp:
         self.explorer.set(**changes)
         self.request()
 
+    def _on_T(self, change) -> None:
+        whole = whole_slots(change.new, self.dt.value)
+        if whole != change.new:  # between two slots (typed): to the nearer one, whose own change solves it
+            self.T.value = whole
+            return
+        self._changed(T=whole)
+
+    def _on_dt(self, change) -> None:
+        dt = float(change.new)
+        whole = whole_slots(self.T.value, dt)
+        self.explorer.set(dt=dt, T=whole)
+        with self.T.hold_trait_notifications():
+            self.T.min, self.T.step = dt, dt
+            self.T.max = whole_slots(self.T.max, dt)
+        if whole != self.T.value:
+            self.T.value = whole  # its change asks for the solve
+        else:
+            self.request()
+
     def _on_add_jammer(self, _button=None) -> None:
         self.explorer.add_jammer()
         self._rebuild_jammer_rows()
@@ -277,7 +301,7 @@ class ExplorerApp:
                 value=x, min=min(-800, x), max=max(800, x), step=10, description=f"J{i + 1} x", **common
             )
             sy = widgets.FloatSlider(value=y, min=min(-300, y), max=max(1300, y), step=10, description="y", **common)
-            rm = widgets.Button(icon="trash", tooltip=f"remove jammer {i + 1}", layout={"width": "40px"})
+            rm = widgets.Button(description="\u00d7", tooltip=f"remove jammer {i + 1}", layout={"width": "40px"})
             sx.observe(lambda c, i=i: self._move(i, x=c.new), "value")
             sy.observe(lambda c, i=i: self._move(i, y=c.new), "value")
             rm.on_click(lambda _b, i=i: self._remove(i))
@@ -376,6 +400,11 @@ class ExplorerApp:
     def message(self) -> str:
         """The status line's text."""
         return self._message
+
+
+def whole_slots(T: float, dt: float) -> float:
+    """The flight time nearest ``T`` that is a whole number (>= 1) of slots of ``dt`` s (half a slot rounds up)."""
+    return max(1, math.floor(T / dt + 0.5)) * dt
 
 
 def _dt_choice(dt: float) -> float:
