@@ -47,15 +47,34 @@ ENV_SLOTS = "UEEJAM_SOLVE_SLOTS"
 NOTEBOOK = Path(__file__).resolve().parents[1] / "notebooks" / "explorer-app.ipynb"
 #: Addresses that only this machine can reach.
 LOOPBACK = ("127.0.0.1", "localhost", "::1")
-#: A kernel whose page is gone (its websocket closed) is shut down after this many idle
-#: seconds; a connected kernel is never culled, nor one handed to a page that has not
-#: connected yet (:mod:`ueejam.voila_kernels`). This is what frees the kernel of a closed
-#: tab: Voila's own "shut down on unload" request is refused by this Voila and
-#: jupyter_server (403, "'_xsrf' argument missing from POST").
+#: A kernel whose page is gone (its websocket closed) and never connected again is shut down after
+#: this many idle seconds; a connected kernel is never culled, nor one handed to a page that has
+#: not connected yet (:mod:`ueejam.voila_kernels`). A page that connected and left is dealt with
+#: sooner (:data:`DISCONNECT_GRACE_S`).
 CULL_IDLE_S = 120
-#: Seconds before Voila replaces a pool kernel a student took: a lesson, so that starting
-#: replacements never competes with the students' solves (size the pool to the class).
-REFILL_AFTER_S = 4 * 3600
+#: Seconds a kernel whose page connected and then left (a closed or reloaded tab) is kept for the
+#: page to reconnect, before it is shut down. Voila's own "shut down on unload" request is refused
+#: by this Voila and jupyter_server (403, "'_xsrf' argument missing from POST").
+DISCONNECT_GRACE_S = 10.0
+#: Seconds after a page takes a pool kernel before Voila starts its replacement (at niceness
+#: :data:`REFILL_NICE`, so the replacement yields the cores to the pages being served).
+REFILL_AFTER_S = 2.0
+#: Niceness of a replacement kernel until a page takes it (:mod:`ueejam.voila_kernels`).
+REFILL_NICE = 10
+#: Kernels kept ready once the class has started: the pool is started for the class, then each
+#: kernel a page takes is replaced while fewer than this many are ready or starting.
+SPARES = 3
+#: Resident size of one explorer kernel, MB: the median kernel of the recorded classroom runs
+#: (``data/classroom-bench.json``: 205-208 MB), rounded up.
+KERNEL_RSS_MB = 210.0
+#: The share of this machine's memory the class's kernels may take by default (the rest: the
+#: system, Voila, and any browsers on the same machine).
+MEMORY_SHARE = 0.75
+#: Voila's template for the class (``data/jupyter/voila/templates/ueejam``): Voila's "lab"
+#: template without its stylesheets from a public CDN, so the page asks nothing of another host.
+TEMPLATE = "ueejam"
+#: The Jupyter data directory that holds :data:`TEMPLATE` (added to the server's ``JUPYTER_PATH``).
+JUPYTER_DATA = Path(__file__).resolve().parent / "data" / "jupyter"
 #: Seconds Voila waits for a cell's last output when it runs the notebook in a pool kernel.
 #: Voila's default (4 s, nbclient's) is too short while a whole pool starts at once on a
 #: few cores: a cell whose output came later was rendered without it, and that kernel's
@@ -320,8 +339,13 @@ class ServerSettings:
         The class's shared directory (default: ``classroom`` in the result cache).
     notebook : Path
         The notebook served (default :data:`NOTEBOOK`).
-    cull_idle_s, refill_after_s : float
-        See :data:`CULL_IDLE_S` and :data:`REFILL_AFTER_S`.
+    spares : int
+        Kernels kept ready during the class (:data:`SPARES`; >= 1).
+    memory_limit_gb : float
+        Memory the kernels may take, GB (default :data:`MEMORY_SHARE` of this machine's);
+        with :data:`KERNEL_RSS_MB` it sets :attr:`max_kernels`.
+    cull_idle_s, refill_after_s, disconnect_grace_s : float
+        See :data:`CULL_IDLE_S`, :data:`REFILL_AFTER_S` and :data:`DISCONNECT_GRACE_S`.
     """
 
     port: int = 8866
@@ -331,11 +355,14 @@ class ServerSettings:
     slots: int = dataclasses.field(default_factory=default_slots)
     directory: Path = dataclasses.field(default_factory=lambda: default_directory() / "classroom")
     notebook: Path = NOTEBOOK
+    spares: int = SPARES
+    memory_limit_gb: float = dataclasses.field(default_factory=lambda: MEMORY_SHARE * machine_memory_gb())
     cull_idle_s: float = CULL_IDLE_S
     refill_after_s: float = REFILL_AFTER_S
+    disconnect_grace_s: float = DISCONNECT_GRACE_S
 
     def __post_init__(self):
-        for name, low in (("port", 1), ("kernels", 1), ("slots", 1)):
+        for name, low in (("port", 1), ("kernels", 1), ("slots", 1), ("spares", 1)):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int) or value < low:
                 raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
@@ -348,18 +375,29 @@ class ServerSettings:
                 f"host {self.host!r} is not loopback: pass room_network=True (--room-network) to let "
                 "other machines reach the server"
             )
-        for name in ("cull_idle_s", "refill_after_s"):
+        for name in ("cull_idle_s", "refill_after_s", "disconnect_grace_s", "memory_limit_gb"):
             if not getattr(self, name) > 0:
-                raise ValueError(f"{name} must be > 0 s, got {getattr(self, name)!r}")
+                unit = "GB" if name == "memory_limit_gb" else "s"
+                raise ValueError(f"{name} must be > 0 {unit}, got {getattr(self, name)!r}")
+        if self.kernels > self.max_kernels:
+            raise ValueError(
+                f"kernels must be at most {self.max_kernels} (memory_limit_gb {self.memory_limit_gb:.2f} GB at "
+                f"{KERNEL_RSS_MB:g} MB a kernel), got {self.kernels}"
+            )
         object.__setattr__(self, "directory", Path(self.directory))
         object.__setattr__(self, "notebook", Path(self.notebook))
         if not self.notebook.is_file():
             raise ValueError(f"notebook {self.notebook} does not exist")
 
     @property
+    def max_kernels(self) -> int:
+        """Kernels at most: as many of :data:`KERNEL_RSS_MB` as :attr:`memory_limit_gb` holds (>= 1)."""
+        return max(1, int(self.memory_limit_gb * 1e3 // KERNEL_RSS_MB))
+
+    @property
     def cull_interval_s(self) -> int:
-        """Seconds between two looks for kernels to cull: a quarter of the idle time, 1 to 60 s."""
-        return int(max(1, min(60, self.cull_idle_s // 4)))
+        """Seconds between two looks for kernels to cull: half the disconnect grace, 1 to 60 s."""
+        return int(max(1, min(60, self.cull_idle_s // 4, self.disconnect_grace_s // 2)))
 
     def argv(self) -> list[str]:
         """The Voila command line (``python -m voila ...``)."""
@@ -379,6 +417,17 @@ class ServerSettings:
             "--MappingKernelManager.cull_connected=False",
             # a kernel handed to a page is not culled before the page connects (see ueejam.voila_kernels)
             "--VoilaConfiguration.multi_kernel_manager_class=ueejam.voila_kernels.ClassKernelManager",
+            f"--ClassKernelManager.max_kernels={self.max_kernels}",
+            f"--ClassKernelManager.memory_limit_gb={self.memory_limit_gb:g}",
+            f"--ClassKernelManager.spare_kernels={self.spares}",
+            f"--ClassKernelManager.refill_nice={REFILL_NICE}",
+            f"--ClassKernelManager.disconnect_grace={self.disconnect_grace_s:g}",
+            f"--VoilaConfiguration.template={TEMPLATE}",
+            # the page's "shut my kernel down" beacon on unload (a closed or reloaded tab) carries no XSRF
+            # token, since Voila's page sets no XSRF cookie: jupyter_server refused it (403, and a console
+            # error on every reload). Without a login there is no session for a forged request to ride on,
+            # and the beacon needs the kernel's random id; the value is read as a string, which is true.
+            "--Voila.tornado_settings=disable_check_xsrf=True",
             "--VoilaConfiguration.show_tracebacks=False",
             # kernels talk over Unix sockets in Voila's private runtime directory: no TCP ports, which
             # a pool starting at once raced for ("Address already in use"), and none other users can reach
@@ -392,9 +441,17 @@ class ServerSettings:
         env = dict(os.environ if base is None else base)
         env.update({ENV_DIR: str(self.directory), ENV_SLOTS: str(self.slots), "UEEJAM_CACHE_DIR": str(self.directory)})
         env.update({name: "1" for name in _THREAD_VARS})
+        env["JUPYTER_PATH"] = os.pathsep.join(p for p in (str(JUPYTER_DATA), env.get("JUPYTER_PATH")) if p)
         package_root = str(Path(__file__).resolve().parents[1])  # the kernels import this ueejam, as the server does
         env["PYTHONPATH"] = os.pathsep.join(p for p in (package_root, env.get("PYTHONPATH")) if p)
         return env
+
+
+def machine_memory_gb() -> float:
+    """This machine's memory, GB."""
+    import psutil
+
+    return psutil.virtual_memory().total / 1e9
 
 
 def start_server(settings: ServerSettings, log=None) -> subprocess.Popen:
@@ -427,6 +484,8 @@ def serve(settings: ServerSettings) -> int:
     print(
         f"serving {settings.notebook.name} to a class at http://{url_host}:{settings.port}/\n"
         f"  {settings.kernels} pre-started kernels (each runs the notebook first: allow a few seconds each), "
+        f"then {settings.spares} kept ready; at most {settings.max_kernels} kernels "
+        f"({settings.memory_limit_gb:.1f} GB at {KERNEL_RSS_MB:g} MB each); "
         f"{settings.slots} solve(s) at a time, shared directory {settings.directory}\n"
         f"  Voila: {' '.join(settings.argv()[1:])}\n  Ctrl-C stops the server and its kernels.",
         flush=True,
@@ -460,6 +519,20 @@ def add_commands(sub, positive_int: Callable[[str], int]) -> None:
         type=positive_int,
         default=32,
         help="pre-started kernels: the class size and a few spares (default 32)",
+    )
+    p.add_argument(
+        "--spares",
+        type=positive_int,
+        default=SPARES,
+        help=f"kernels kept ready once the class has started, for reloads, second tabs and late arrivals "
+        f"(default {SPARES})",
+    )
+    p.add_argument(
+        "--memory-limit-gb",
+        type=float,
+        default=None,
+        help=f"memory the kernels may take (default {MEMORY_SHARE:.0%} of this machine's); past it, "
+        f"a page says 'the class is full'",
     )
     p.add_argument("--slots", type=positive_int, default=None, help="solves at a time (default: one per CPU core)")
     p.add_argument(
@@ -499,6 +572,8 @@ def _cmd_classroom(args) -> int:
         host=args.host,
         room_network=args.room_network,
         kernels=args.kernels,
+        spares=args.spares,
+        **({} if args.memory_limit_gb is None else {"memory_limit_gb": args.memory_limit_gb}),
         slots=args.slots or default_slots(),
         directory=Path(args.dir) if args.dir else default_directory() / "classroom",
     )

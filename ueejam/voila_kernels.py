@@ -1,35 +1,69 @@
-"""The class server's kernel manager: a kernel handed to a page is safe from the culler until it connects.
+"""The class server's kernel manager: every page load gets a kernel, or is told at once that the class is full.
 
-``python -m ueejam classroom`` runs Voila with this class as its
-``VoilaConfiguration.multi_kernel_manager_class``; Voila builds its pooling manager on top
-of it. Only Voila's server process imports this module (it needs jupyter_server).
+``python -m ueejam classroom`` runs Voila with :class:`ClassKernelManager` as its
+``VoilaConfiguration.multi_kernel_manager_class``; Voila builds its pooling manager
+(``VoilaKernelManager``) on top of it. Only Voila's server process imports this module
+(it needs jupyter_server). What it adds to Voila (0.5) and jupyter_server:
 
-Why. Voila (0.5) keeps its pre-started kernels away from jupyter_server's idle culler while
-they wait in the pool, but a kernel's idle clock runs from its last message: the end of its
-pre-run, which can be long before a student arrives. A kernel just handed to a page, whose
-websocket is not open yet, has no connection and an old clock, so the next cull pass shuts
-it down, and the page waits for its widgets for ever. The more pages open at once, the
-longer their websockets take, and the more of them lose their kernel this way (before this
-manager: 4 of 10 students, 29 of 30). This manager notes when a kernel leaves the pool and
-does not cull it until its page has connected, or :data:`PAGE_CONNECT_S` have passed
-(``ClassKernelManager.page_connect_timeout``); from then on it is culled as any other
-kernel, after ``cull_idle_timeout`` seconds idle with no page connected.
+- **The pool is refilled as it is used, at a lower priority.** Voila starts the pool
+  (the class and a few spares) before the class. From then on it keeps
+  ``spare_kernels`` ready: each kernel a page takes is replaced ``fill_delay`` s later by
+  a kernel started at niceness ``refill_nice``, so that the refill's start and its
+  notebook run yield the cores to the pages being served; a refill kernel is given back
+  the normal priority when a page takes it (or when a page has to wait for it). Reloads,
+  second tabs and late arrivals all take kernels; before, the pool was never refilled
+  (its replacements waited four hours) and every page load after the spares waited for
+  ever.
+- **A memory limit.** At most ``max_kernels`` kernels run (set by
+  :class:`ueejam.classroom.ServerSettings` from the machine's memory and the measured
+  size of a kernel). A page load that finds no kernel ready and no room for one gets
+  Voila's error page at once, "503: the class is full: ...", and the server's log a
+  warning with the same words; a refill that finds no room is not started (it is tried
+  again at each cull pass).
+- **The kernel of a closed or reloaded tab is freed promptly.** A kernel whose page had
+  connected and whose last websocket closed is shut down ``disconnect_grace`` s later
+  unless a page reconnects (jupyter_server's own culler would wait ``cull_idle_timeout``;
+  Voila's "shut down on unload" request is refused by this Voila and jupyter_server: 403,
+  "'_xsrf' argument missing from POST").
+- **A kernel handed to a page is safe until the page connects.** Voila keeps its pool's
+  kernels from jupyter_server's idle culler, but a kernel's idle clock runs from its last
+  message, the end of its pre-run, which can be long before a student arrives: a kernel
+  just handed to a page whose websocket is not open yet would be culled and the page
+  would wait for its widgets for ever (before this: 4 of 10 students, 29 of 30). A kernel
+  that left the pool is not culled until its page has connected, or
+  ``page_connect_timeout`` (:data:`PAGE_CONNECT_S`) s have passed.
+
+Voila's own methods (``fill_if_needed``, ``get_rendered_notebook``) are defined on the
+class Voila derives from this one, so this manager wraps them on its instance
+(:meth:`ClassKernelManager._wrap_voila_pool`).
 """
 
 from __future__ import annotations
 
+import asyncio
+import os
 from datetime import timedelta
 
 from jupyter_server._tz import utcnow
 from jupyter_server.services.kernels.kernelmanager import AsyncMappingKernelManager
-from traitlets import Float
+from tornado.web import HTTPError
+from traitlets import Float, Int
 
 #: Seconds a page has, from the moment its kernel leaves the pool, to open its connection to it.
 PAGE_CONNECT_S = 300.0
+#: The words that begin what a page and the log say when no kernel can be started.
+CLASS_FULL = "the class is full"
+
+
+class ClassFull(HTTPError):
+    """No kernel is ready and the memory limit allows no other: Voila's error page shows the message."""
+
+    def __init__(self, message: str):
+        super().__init__(503, message.replace("%", "%%"), reason=message)
 
 
 class ClassKernelManager(AsyncMappingKernelManager):
-    """jupyter_server's kernel manager; a kernel handed to a page is not culled before the page connects."""
+    """jupyter_server's kernel manager with a refilled pool, a kernel limit and prompt culling (see the module)."""
 
     page_connect_timeout = Float(
         PAGE_CONNECT_S,
@@ -37,11 +71,171 @@ class ClassKernelManager(AsyncMappingKernelManager):
         help="Seconds a page has, after Voila hands it a pre-started kernel, to connect to it before the "
         "culler may shut the kernel down (then, as any kernel, after cull_idle_timeout idle without a page).",
     )
+    max_kernels = Int(0, config=True, help="Kernels at most (the memory limit); 0: no limit.")
+    memory_limit_gb = Float(0.0, config=True, help="The memory limit (GB) max_kernels comes from, for the message.")
+    spare_kernels = Int(
+        -1, config=True, help="Kernels kept ready once the pool has started (-1: the pool's size, Voila's rule)."
+    )
+    refill_nice = Int(10, config=True, help="Niceness of a refill kernel until a page takes it (0: none).")
+    disconnect_grace = Float(
+        10.0,
+        config=True,
+        help="Seconds a kernel whose page had connected may stay without a connection before it is shut "
+        "down (0: only jupyter_server's idle culler).",
+    )
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self._pooled_before: set[str] = set()
         self._awaiting_page: dict = {}  # kernel id -> when it left the pool, until its page connects
+        self._connected_once: set[str] = set()  # kernels a page has connected to
+        self._disconnected_at: dict = {}  # kernel id -> when its last connection closed
+        self._starting = 0  # kernels being started now (not in _kernels yet)
+        self._pool_starts = 0  # pool kernels started so far
+        self._initial_pool: int | None = None  # the pool's size before the class (the first fill)
+        self._niced: dict[str, int] = {}  # refill kernel id -> its process id, while it runs niced
+        self._unniced_starts = 0  # refills to start at full priority (a page is waiting for them)
+        self._renice_refused = False
+        if hasattr(type(self), "get_rendered_notebook"):  # Voila's pooling manager, built on this class
+            self._wrap_voila_pool()
+
+    # ------------------------------------------------------------------ the limit
+    def kernel_count(self) -> int:
+        """Kernels running or starting."""
+        return len(self._kernels) + self._starting
+
+    def is_full(self) -> bool:
+        """Whether ``max_kernels`` kernels run or start already."""
+        return 0 < self.max_kernels <= self.kernel_count()
+
+    def full_message(self) -> str:
+        """What a page and the log say when the class is full."""
+        limit = f" ({self.memory_limit_gb:.1f} GB)" if self.memory_limit_gb > 0 else ""
+        return (
+            f"{CLASS_FULL}: this server runs {self.kernel_count()} kernels, as many as its memory limit{limit} "
+            "allows, and none is free. Close another tab of this app, or try again in a minute: "
+            "a closed tab's kernel is freed within seconds."
+        )
+
+    async def start_kernel(self, *args, **kwargs):
+        """jupyter_server's start, within ``max_kernels``; a pool refill is niced (see the module)."""
+        if self.is_full():
+            message = self.full_message()
+            self.log.warning(message)
+            raise ClassFull(message)
+        pool = (kwargs.get("env") or {}).get("VOILA_PREHEAT") == "True"
+        self._starting += 1
+        try:
+            kernel_id = await super().start_kernel(*args, **kwargs)
+        finally:
+            self._starting -= 1
+        if pool:
+            self._pool_starts += 1
+            refill = self._initial_pool is not None and self._pool_starts > self._initial_pool
+            if refill and self.refill_nice > 0:
+                if self._unniced_starts > 0:
+                    self._unniced_starts -= 1
+                else:
+                    self._nice(kernel_id)
+        return kernel_id
+
+    def _kernel_pid(self, kernel_id: str) -> int | None:
+        try:
+            return self.get_kernel(kernel_id).provisioner.process.pid
+        except (KeyError, AttributeError):
+            return None
+
+    def _nice(self, kernel_id: str) -> None:
+        pid = self._kernel_pid(kernel_id)
+        if pid is None:
+            return
+        try:
+            os.setpriority(os.PRIO_PROCESS, pid, self.refill_nice)
+            self._niced[kernel_id] = pid
+        except OSError as exc:
+            self.log.warning("Could not lower the priority of refill kernel %s: %s", kernel_id, exc)
+
+    def _unnice(self, kernel_id: str) -> None:
+        pid = self._niced.pop(kernel_id, None)
+        if pid is None:
+            return
+        try:
+            os.setpriority(os.PRIO_PROCESS, pid, 0)
+        except OSError as exc:  # raising a priority needs CAP_SYS_NICE: the kernel stays niced
+            if not self._renice_refused:
+                self._renice_refused = True
+                self.log.warning("A refill kernel keeps its lower priority when handed out (%s)", exc)
+
+    # ------------------------------------------------------------------ Voila's pool, wrapped
+    def _wrap_voila_pool(self) -> None:
+        voila_fill, voila_get = self.fill_if_needed, self.get_rendered_notebook
+
+        def fill_if_needed(delay=None, notebook_name=None, **kwargs) -> None:
+            if self._initial_pool is not None and self.is_full():
+                self.log.warning("%s: the pool of %s is not refilled for now", self.full_message(), notebook_name)
+                return
+            voila_fill(delay=delay, notebook_name=notebook_name, **kwargs)
+            for pool in self._pools.values():
+                for task in pool:
+                    task.add_done_callback(self._retrieve)
+            if self._initial_pool is None:  # Voila's first fill: the class's pool; from now on, the spares
+                self._initial_pool = sum(len(p) for p in self._pools.values())
+                if self.spare_kernels >= 0:
+                    config = dict(self.kernel_pools_config)
+                    config["default"] = {**config.get("default", {}), "pool_size": self.spare_kernels}
+                    self.kernel_pools_config = config
+
+        async def get_rendered_notebook(notebook_name, *args, **kwargs):
+            pool = self._pools.setdefault(notebook_name, [])
+            pool[:] = [t for t in pool if not (t.done() and (t.cancelled() or t.exception() is not None))]
+            ready = [t for t in pool if t.done()]
+            if ready:
+                pool.remove(ready[0])
+                pool.insert(0, ready[0])  # a ready kernel first, not one still starting
+            else:
+                if self.is_full():
+                    message = self.full_message()
+                    self.log.warning(message)
+                    raise ClassFull(message)
+                if not pool:
+                    voila_fill(delay=0, notebook_name=notebook_name)
+                    for task in pool:
+                        task.add_done_callback(self._retrieve)
+                self._unniced_starts = len(pool)  # a student waits: what starts now, starts at full priority
+                for kernel_id in list(self._niced):
+                    self._unnice(kernel_id)
+            out = await voila_get(notebook_name, *args, **kwargs)
+            self._unnice(out[2])
+            return out
+
+        self.fill_if_needed, self.get_rendered_notebook = fill_if_needed, get_rendered_notebook
+
+    def _retrieve(self, task: asyncio.Task) -> None:
+        """A pool task's failure is the page's (or the next refill's) business, not an unretrieved exception."""
+        if not task.cancelled() and task.exception() is not None and not isinstance(task.exception(), ClassFull):
+            self.log.warning("A pool kernel failed to start: %r", task.exception())
+
+    def _top_up(self) -> None:
+        """Refill the pools a full class left short, if there is room now."""
+        if self._initial_pool is None or not hasattr(self, "_pools"):
+            return
+        target = self.spare_kernels
+        for name, pool in list(self._pools.items()):
+            if 0 <= len(pool) < target and not self.is_full():
+                self.fill_if_needed(notebook_name=name)
+
+    # ------------------------------------------------------------------ connections and culling
+    def notify_connect(self, kernel_id):
+        """jupyter_server's count of a kernel's connections; notes that a page connected."""
+        super().notify_connect(kernel_id)
+        self._connected_once.add(kernel_id)
+        self._disconnected_at.pop(kernel_id, None)
+
+    def notify_disconnect(self, kernel_id):
+        """jupyter_server's count of a kernel's connections; notes when the last one closed."""
+        super().notify_disconnect(kernel_id)
+        if self._kernel_connections.get(kernel_id, 0) <= 0 and kernel_id in self._connected_once:
+            self._disconnected_at[kernel_id] = utcnow()
 
     def pooled_kernels(self) -> set[str]:
         """Ids of the kernels ready in Voila's pools (``_pools`` of Voila's manager, built on this class)."""
@@ -55,7 +249,7 @@ class ClassKernelManager(AsyncMappingKernelManager):
     def note_handed_out(self) -> set[str]:
         """Note the kernels that have left the pool since the last call as awaiting their page; returns their ids."""
         pooled = self.pooled_kernels()
-        handed_out = {k for k in self._pooled_before - pooled if k in self._kernels}
+        handed_out = {k for k in self._pooled_before - pooled if k in self._kernels and k not in self._connected_once}
         now = utcnow()
         for kernel_id in handed_out:
             self._awaiting_page[kernel_id] = now
@@ -67,7 +261,8 @@ class ClassKernelManager(AsyncMappingKernelManager):
         since = self._awaiting_page.get(kernel_id)
         if since is None:
             return False
-        if self._kernel_connections.get(kernel_id, 0) > 0 or kernel_id not in self._kernels:
+        connected = self._kernel_connections.get(kernel_id, 0) > 0 or kernel_id in self._connected_once
+        if connected or kernel_id not in self._kernels:
             del self._awaiting_page[kernel_id]  # connected (or gone): the culler's own rules from now on
             return False
         if utcnow() - since > timedelta(seconds=self.page_connect_timeout):
@@ -76,15 +271,41 @@ class ClassKernelManager(AsyncMappingKernelManager):
             return False
         return True
 
+    def page_left(self, kernel_id: str) -> bool:
+        """Whether ``kernel_id``'s page connected, then left, more than ``disconnect_grace`` s ago."""
+        since = self._disconnected_at.get(kernel_id)
+        return (
+            self.disconnect_grace > 0
+            and since is not None
+            and self._kernel_connections.get(kernel_id, 0) <= 0
+            and utcnow() - since > timedelta(seconds=self.disconnect_grace)
+        )
+
     async def cull_kernels(self):
-        """A cull pass (jupyter_server's), after noting the kernels handed out since the last pass."""
+        """A cull pass (jupyter_server's), after noting the kernels handed out; then the pools are topped up."""
         handed_out = self.note_handed_out()
         if handed_out:
             self.log.info("Kernels handed to a page since the last cull pass: %s", ", ".join(sorted(handed_out)))
-        return await super().cull_kernels()
+        out = await super().cull_kernels()
+        self._top_up()
+        return out
 
     async def cull_kernel_if_idle(self, kernel_id: str):
-        """jupyter_server's rule, except for a kernel whose page is still loading."""
+        """jupyter_server's rule, except for a kernel whose page is still loading, and a page that left."""
         if self.awaits_its_page(kernel_id):
             return None
+        if self.page_left(kernel_id):
+            self.log.info(
+                "Shutting down kernel %s: its page left more than %g s ago and did not reconnect",
+                kernel_id,
+                self.disconnect_grace,
+            )
+            self._forget(kernel_id)
+            await self.shutdown_kernel(kernel_id)
+            return None
         return await super().cull_kernel_if_idle(kernel_id)
+
+    def _forget(self, kernel_id: str) -> None:
+        self._connected_once.discard(kernel_id)
+        self._disconnected_at.pop(kernel_id, None)
+        self._niced.pop(kernel_id, None)
