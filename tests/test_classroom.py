@@ -401,11 +401,85 @@ def test_the_single_visitor_voila_json_waits_for_the_notebook_s_output_as_the_cl
         ("port", 70000, "port must be at most 65535"),
         ("slots", 0, "slots must be an integer >= 1"),
         ("cull_idle_s", 0, "cull_idle_s must be > 0"),
+        ("spares", 0, "spares must be an integer >= 1"),
+        ("memory_limit_gb", 0.0, "memory_limit_gb must be > 0 GB"),
+        ("disconnect_grace_s", -1.0, "disconnect_grace_s must be > 0 s"),
+        ("memory_limit_gb", 1.0, r"kernels must be at most 4 \(memory_limit_gb 1.00 GB at 210 MB a kernel\), got 32"),
     ],
 )
 def test_bad_server_settings_are_refused(tmp_path, field, value, message):
     with pytest.raises(ValueError, match=message):
         ServerSettings(directory=tmp_path, **{field: value})
+
+
+def test_the_kernel_limit_comes_from_the_machine_s_memory_and_the_measured_kernel_size(tmp_path):
+    import psutil
+
+    from ueejam.classroom import KERNEL_RSS_MB, MEMORY_SHARE, TEMPLATE, machine_memory_gb
+    from ueejam.classroom_bench import load_records
+
+    s = ServerSettings(directory=tmp_path, kernels=2)
+    assert s.memory_limit_gb == pytest.approx(MEMORY_SHARE * psutil.virtual_memory().total / 1e9, rel=1e-9)
+    assert s.max_kernels == int(MEMORY_SHARE * machine_memory_gb() * 1e3 // KERNEL_RSS_MB)
+    assert ServerSettings(directory=tmp_path, kernels=1, memory_limit_gb=0.3).max_kernels == 1
+    measured = [run["kernel_rss_mb"] for record in load_records() for run in record["runs"]]
+    assert max(measured) <= KERNEL_RSS_MB <= 1.05 * max(measured)  # the recorded kernels' size, rounded up
+    argv = s.argv()
+    for flag in (
+        f"--ClassKernelManager.max_kernels={s.max_kernels}",
+        f"--ClassKernelManager.spare_kernels={s.spares}",
+        f"--VoilaConfiguration.template={TEMPLATE}",
+        "--Voila.tornado_settings=disable_check_xsrf=True",
+    ):
+        assert flag in argv
+    template = Path(s.environment({})["JUPYTER_PATH"].split(os.pathsep)[0]) / "voila" / "templates" / TEMPLATE
+    assert (template / "index.html.j2").is_file() and (template / "conf.json").is_file()
+
+
+def test_a_kernel_past_the_limit_is_refused_in_words_and_the_log_says_so(caplog):
+    """What a page that finds no kernel and no room gets: Voila's error page with these words, at once."""
+    pytest.importorskip("jupyter_server")
+    import asyncio
+
+    from ueejam.voila_kernels import CLASS_FULL, ClassFull, ClassKernelManager
+
+    km = ClassKernelManager(max_kernels=2, memory_limit_gb=0.42)
+    km._kernels = {"a": object()}
+    assert not km.is_full()
+    km._kernels["b"] = object()
+    assert km.is_full() and km.kernel_count() == 2
+    with pytest.raises(ClassFull) as refused:
+        asyncio.run(km.start_kernel(kernel_name="python3"))
+    assert refused.value.status_code == 503
+    assert refused.value.reason.startswith(f"{CLASS_FULL}: this server runs 2 kernels")
+    assert "memory limit (0.4 GB)" in refused.value.reason
+    assert refused.value.log_message % refused.value.args == refused.value.reason  # the error page's message
+    assert ClassKernelManager().max_kernels == 0 and not ClassKernelManager().is_full()  # 0: no limit
+
+
+def test_a_kernel_whose_page_left_is_shut_down_after_the_grace_unless_the_page_reconnects():
+    pytest.importorskip("jupyter_server")
+    from ueejam.voila_kernels import ClassKernelManager
+
+    km = ClassKernelManager(disconnect_grace=10.0)
+    km._kernels = {"a": object(), "b": object()}
+    km._kernel_connections = {"a": 0, "b": 0}
+    assert not km.page_left("a")  # never connected: jupyter_server's idle rule
+    km.notify_connect("a")
+    km.notify_connect("a")  # two tabs' sockets: one closing is not the page leaving
+    km.notify_disconnect("a")
+    assert "a" not in km._disconnected_at and not km.page_left("a")
+    km.notify_disconnect("a")
+    assert not km.page_left("a")  # within the grace
+    km._disconnected_at["a"] -= timedelta(seconds=11)
+    assert km.page_left("a")
+    km.notify_connect("a")  # the page came back
+    assert not km.page_left("a")
+    km.notify_disconnect("a")
+    km._disconnected_at["a"] -= timedelta(seconds=11)
+    assert km.page_left("a") and not km.page_left("b")
+    km.disconnect_grace = 0.0
+    assert not km.page_left("a")  # 0: jupyter_server's idle culler only
 
 
 def _ready(kernel_id: str) -> concurrent.futures.Future:

@@ -12,11 +12,22 @@ never asserted here.
 from __future__ import annotations
 
 import json
+import time
+from contextlib import contextmanager
 
 import pytest
-from browser_support import require_chromium
+from browser_support import chromium_page, free_port, require_chromium
 
-from ueejam.classroom_bench import SPARE_KERNELS, bench_classroom, record_of
+from ueejam.classroom import ClassResults, ServerSettings, start_server, stop_server
+from ueejam.classroom_bench import (
+    SPARE_KERNELS,
+    _wait_kernels,
+    bench_classroom,
+    record_of,
+    server_log_errors,
+    wait_until_warm,
+)
+from ueejam.voila_kernels import CLASS_FULL
 
 pytestmark = pytest.mark.browser
 
@@ -51,3 +62,73 @@ def test_a_short_class_in_chromium():
     assert record["first_page"]["n"] == record["connected_page"]["n"] == record["seen_lag"]["n"] == 3
     assert record["figures_drawn"] + record["figures_reused"] >= out["hits"] + out["misses"]
     assert record["host_loop_s"] == out["host_loop_s"] > 0 and 0 <= record["steal"] < 1  # the host's gauge
+
+
+# ----------------------------------------------------------------------------- reloads and a full class
+_READY_JS = """() => { const e = document.querySelector('.ueejam-status .ueejam-state');
+    const img = document.querySelector('.ueejam-figure');
+    return e && e.dataset.state === 'ready' && img && img.complete && img.naturalWidth > 0; }"""
+APP_TIMEOUT_MS = 120_000
+
+
+@contextmanager
+def class_server(tmp_path, **settings):
+    """A class server on loopback (``ServerSettings(**settings)``), warm; yields (url, settings, log path)."""
+    port = free_port()
+    st = ServerSettings(port=port, directory=tmp_path / "class", **settings)
+    log_path = tmp_path / "voila.log"
+    with open(log_path, "w") as log:
+        proc = start_server(st, log)
+    try:
+        wait_until_warm(proc, port, st.kernels, ClassResults(st.directory / "results"), timeout=120 + 60 * st.kernels)
+        yield f"http://127.0.0.1:{port}/", st, log_path, proc
+    finally:
+        stop_server(proc)
+
+
+def test_a_class_of_2_kernels_shows_the_app_on_5_reloads_in_a_row_from_this_machine_only(tmp_path):
+    """Each page load takes a kernel: the third load found none before the pool was refilled (it hung)."""
+    require_chromium()
+    server = class_server(tmp_path, kernels=2)
+    with server as (url, st, log_path, proc), chromium_page(timeout_ms=APP_TIMEOUT_MS) as page:
+        page.goto(url)
+        for load in range(6):  # the first load and 5 reloads
+            if load:
+                page.reload()
+            page.wait_for_function(_READY_JS, timeout=APP_TIMEOUT_MS)
+            assert page.locator(".ueejam-T").count() == 1, f"load {load}: no app"
+        assert page.blocked_requests == []  # nothing asked of another host (FontAwesome's CDN before)
+        assert page.console_errors == []  # and no console error (the unload beacon's 403 before)
+        page.close(run_before_unload=True)  # the tab closes: its kernel is shut down
+        freed_within = st.disconnect_grace_s + 2 * st.cull_interval_s + 30
+        assert _wait_kernels(proc.pid, st.spares, timeout=freed_within) <= st.spares  # only the pool's spares left
+    assert server_log_errors(log_path.read_text()) == []
+
+
+def test_a_full_class_says_so_at_once_and_a_closed_tab_frees_its_kernel(tmp_path):
+    """Memory for one kernel: a second tab gets the words "the class is full", not a page that hangs."""
+    require_chromium()
+    with class_server(tmp_path, kernels=1, memory_limit_gb=0.3) as (url, st, log_path, proc):
+        assert st.max_kernels == 1
+        with chromium_page(timeout_ms=APP_TIMEOUT_MS) as first:
+            first.goto(url)
+            first.wait_for_function(_READY_JS, timeout=APP_TIMEOUT_MS)
+            second = first.context.browser.new_page()  # another tab, another student
+            t0 = time.monotonic()
+            response = second.goto(url)
+            assert response.status == 503 and time.monotonic() - t0 < 10  # at once
+            assert CLASS_FULL + ": this server runs 1 kernels" in second.inner_text("body")
+            second.close()
+            first.close(run_before_unload=True)  # the tab closes: its beacon shuts its kernel down at once
+            third = first.context.browser.new_page()
+            deadline = time.monotonic() + st.disconnect_grace_s + 4 * st.cull_interval_s + 60
+            while True:  # the kernel freed, the pool refilled at the next cull pass: the app again
+                response = third.goto(url)
+                if response.status == 200 or time.monotonic() > deadline:
+                    break
+                time.sleep(st.cull_interval_s)
+            assert response.status == 200, third.inner_text("body")
+            third.wait_for_function(_READY_JS, timeout=APP_TIMEOUT_MS)
+        log = log_path.read_text()
+    assert CLASS_FULL + ": this server runs 1 kernels" in log
+    assert [e for e in server_log_errors(log) if CLASS_FULL not in e] == []
