@@ -524,16 +524,19 @@ def _record(students: int, **over) -> dict:
     return {**base, **over}
 
 
-def test_recorded_runs_replace_the_run_of_the_same_class_size(tmp_path):
+def test_recorded_runs_replace_the_run_of_the_same_class_size_and_behaviour(tmp_path):
+    import json
+
     from ueejam.classroom_bench import load_records, save_record
 
     path = tmp_path / "runs.json"
-    save_record(_record(30, errors=3), path)
-    save_record(_record(10), path)
-    save_record(_record(30, errors=0), path)
+    path.write_text(json.dumps([_record(30, errors=3)]))  # recorded before the behaviours: steady
+    save_record(_record(10, behaviour="steady"), path)
+    save_record(_record(30, errors=1, behaviour="real"), path)
+    save_record(_record(30, errors=0, behaviour="steady"), path)
     runs = load_records(path)
-    assert [r["students"] for r in runs] == [10, 30]
-    assert runs[1]["errors"] == 0
+    assert [(r["students"], r["behaviour"]) for r in runs] == [(10, "steady"), (30, "steady"), (30, "real")]
+    assert [r["errors"] for r in runs[1:]] == [0, 1]
 
 
 def _run(students: int, first_p95: float, errors: int = 0, seen: float = 0.0) -> dict:
@@ -545,7 +548,9 @@ def _run(students: int, first_p95: float, errors: int = 0, seen: float = 0.0) ->
     out["first_page"] = dict(n=students, median=first_p95 / 2, p95=first_p95, worst=first_p95 + 1)
     out["first"] = {k: v + seen for k, v in out["first_page"].items() if k != "n"} | {"n": students}
     out["host_loop_s"], out["steal"] = 1.25, 0.02
-    return {**out, "students": [None] * students, "errors": ["e"] * errors, "load_average": (1.0, 1.0, 1.0)}
+    out["reloads"], out["tabs"], out["console_errors"] = students, 0, 0
+    out["behaviour"], out["load_average"] = "steady", (1.0, 1.0, 1.0)
+    return {**out, "students": [None] * students, "errors": ["e"] * errors}
 
 
 def test_a_record_keeps_every_run_and_the_figures_of_its_median_run():
@@ -557,7 +562,9 @@ def test_a_record_keeps_every_run_and_the_figures_of_its_median_run():
     assert [r["first_page"]["p95"] for r in record["runs"]] == [23.3, 14.8, 16.3]
     assert [r["first"]["p95"] for r in record["runs"]] == [23.3, 34.8, 16.3]
     assert record["errors"] == 1  # of all runs, not only the median one
-    assert record["command"].endswith("--repeat 3")
+    assert record["command"].endswith("--behaviour steady --repeat 3") and record["behaviour"] == "steady"
+    with pytest.raises(ValueError, match=r"runs of one behaviour, got \['real', 'steady'\]"):
+        record_of([_run(10, 2.0), {**_run(10, 2.0), "behaviour": "real"}], 3.0, 0)
     two = record_of([_run(10, 2.0), _run(10, 3.0)], 3.0, 0)
     assert two["first_page"]["p95"] == 3.0  # of two, the slower
     assert record_of(_run(10, 2.0), 3.0, 0)["runs"][0]["first_page"]["p95"] == 2.0
@@ -591,13 +598,14 @@ def test_bench_classroom_repeat_shows_the_runs_before_a_failed_one_and_records_n
     assert "run 2 of 3 failed; nothing recorded" in out
     lines = out.splitlines()
     at = lines.index("  time to first figure       3.50")  # the bench's view, then the page's clock
-    assert lines[at : at + 6] == [
+    assert lines[at : at + 7] == [
         "  time to first figure       3.50",
         "    by the page's clock      2.50",
         "  change to updated figure   1.50",
         "    by the page's clock      1.25",
         "  host gauge's loop (s)      1.25",
         "  steal                      2.0%",
+        "  console errors             0",
     ]
     assert not path.exists()
 
@@ -619,7 +627,7 @@ def test_the_packaged_runs_are_complete():
     from ueejam.classroom_bench import RECORDS, load_records
 
     runs = load_records(RECORDS)
-    assert len({r["students"] for r in runs}) == len(runs) >= 1
+    assert len({(r["students"], r["behaviour"]) for r in runs}) == len(runs) >= 1
     for r in runs:
         read = {"first", "update", "update_settled", "update_kernel", "hit_rate", "errors", "memory_gb"}
         read |= {"cpu_per_student", "machine", "warmup_s", "kernel_rss_mb", "pss_gb", "date", "minutes"}

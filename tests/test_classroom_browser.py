@@ -20,7 +20,6 @@ from browser_support import chromium_page, free_port, require_chromium
 
 from ueejam.classroom import ClassResults, ServerSettings, start_server, stop_server
 from ueejam.classroom_bench import (
-    SPARE_KERNELS,
     _wait_kernels,
     bench_classroom,
     record_of,
@@ -55,7 +54,7 @@ def test_a_short_class_in_chromium():
         assert any(done > refused.invalid_at for done in other.update_done_at)
     assert any(done > refused.invalid_at for done in refused.update_done_at)  # and that page recovered
     assert out["hits"] + out["misses"] >= 4
-    assert out["kernels_left"] <= SPARE_KERNELS  # closed tabs shut their kernels down
+    assert out["kernels_left"] <= out["spares"]  # closed tabs shut their kernels down: the pool's spares are left
     record = json.loads(json.dumps(record_of(out, 0.5, 0, invalid=1)))  # what --record keeps, as it keeps it
     assert record["students"] == 3 and record["errors"] == 0
     assert record["runs"][0]["first"] == record["first"] == pytest.approx(out["first"], rel=1e-12)

@@ -548,6 +548,13 @@ def add_commands(sub, positive_int: Callable[[str], int]) -> None:
     p.add_argument("--minutes", type=float, default=3.0, help="length of the run (default 3)")
     p.add_argument("--seed", type=int, default=0, help="seed of the arrivals and changes (default 0)")
     p.add_argument("--invalid", type=int, default=0, help="students who first try an invalid T (default 0)")
+    p.add_argument(
+        "--behaviour",
+        choices=("steady", "real"),
+        default="steady",
+        help="steady: each student opens one page and keeps it (default); real: each also reloads once at a "
+        "random time, a tenth open a second tab, and a tenth arrive two minutes late",
+    )
     p.add_argument("--slots", type=positive_int, default=None, help="solves at a time (default: one per CPU core)")
     p.add_argument(
         "--repeat",
@@ -590,7 +597,12 @@ def _cmd_bench_classroom(args) -> int:
         try:
             outs.append(
                 bench_classroom(
-                    students=args.students, minutes=args.minutes, seed=args.seed, invalid=args.invalid, slots=args.slots
+                    students=args.students,
+                    minutes=args.minutes,
+                    seed=args.seed,
+                    invalid=args.invalid,
+                    slots=args.slots,
+                    behaviour=args.behaviour,
                 )
             )
         except BaseException:
@@ -621,4 +633,5 @@ def _print_runs(record: dict) -> None:
         print(f"  {label:<26} " + ", ".join(f"{r[name]['p95']:.2f}" for r in record["runs"]))
     print("  host gauge's loop (s)      " + ", ".join(f"{r['host_loop_s']:.2f}" for r in record["runs"]))
     print("  steal                      " + ", ".join(f"{r['steal']:.1%}" for r in record["runs"]))
+    print("  console errors             " + ", ".join(str(r["console_errors"]) for r in record["runs"]))
     print(f"  errors                     {record['errors']}; the median run is run {record['median_run'] + 1}")

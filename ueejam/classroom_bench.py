@@ -93,6 +93,15 @@ GENERATOR_NICE = 10
 STUDENTS_PER_BROWSER = 5
 #: Kernels started beyond one per student (a reload takes a fresh kernel).
 SPARE_KERNELS = 2
+#: How the students behave: "steady" (each opens one page and keeps it) or "real" (each also
+#: reloads their page once, at a random time; :data:`SECOND_TAB_SHARE` of them open a second tab
+#: and close it after its figure; :data:`LATE_SHARE` of them arrive :data:`LATE_S` late).
+BEHAVIOURS = ("steady", "real")
+#: In a "real" class: the share of students who arrive late, and how late (s; or at two thirds of
+#: a shorter run).
+LATE_SHARE, LATE_S = 0.1, 120.0
+#: In a "real" class: the share of students who open a second tab of the app (and close it).
+SECOND_TAB_SHARE = 0.1
 #: Students arrive within this many seconds of the start (or the first third of a shorter run).
 ARRIVAL_S = 60.0
 #: Seconds between a student's changes: uniform in this range.
@@ -189,6 +198,10 @@ class Student:
     update_done_at: list[float] = field(default_factory=list)  # monotonic time of each completed update
     invalid_at: float | None = None  # monotonic time the invalid setting showed its error
     left_at: float | None = None  # monotonic time the student closed the page
+    loads_s: list[float] = field(default_factory=list)  # every page load to its first figure: first, reload, tab
+    loads_page_s: list[float] = field(default_factory=list)  # the same by the page's clock
+    loads_kind: list[str] = field(default_factory=list)  # "first", "reload" or "tab"
+    console_errors: int = 0  # the console's errors on every page of the student
     errors: list[str] = field(default_factory=list)
     console: list[str] = field(default_factory=list)  # the page's console errors and warnings, and its websockets
 
@@ -359,6 +372,73 @@ async def _wait_state(page, generation: int, not_src: str | None, timeout_s: flo
     return state, int(await el.get_attribute("data-generation")), await page.get_attribute(".ueejam-figure", "src")
 
 
+async def _load(page, st: Student, kind: str, url: str | None) -> tuple[int, str] | None:
+    """Open (``url``) or reload the page and wait for its first figure, timed; (generation, src), or None (error)."""
+    t0, t0_unix = time.monotonic(), time.time()
+    if url is None:
+        await page.reload(timeout=FIRST_TIMEOUT_S * 1000)
+    else:
+        await page.goto(url, timeout=FIRST_TIMEOUT_S * 1000)
+    state, gen, src = await _wait_state(page, 0, None, FIRST_TIMEOUT_S)
+    if state != "ready":
+        st.errors.append(f"first figure ({kind}): {await page.inner_text(_STATE)}")
+        return None
+    seen, seen_unix = time.monotonic(), time.time()
+    shown, html, connected, origin = (
+        float(x) if isinstance(x, int | float) and math.isfinite(x) else None
+        for x in await page.evaluate(_FIRST_READ_JS, [gen, src])
+    )
+    st.loads_s.append(seen - t0)
+    st.loads_kind.append(kind)
+    if shown is not None:
+        st.loads_page_s.append(shown)
+    if kind == "first":
+        st.first_at, st.first_s = seen, seen - t0
+        st.first_page_s, st.html_page_s, st.connected_page_s = shown, html, connected
+        if shown is not None and origin is not None:
+            st.start_lag_s, st.seen_lag_s = origin - t0_unix, seen_unix - (origin + shown)
+    return gen, src
+
+
+def _count_console(page, st: Student, t_open: float) -> None:
+    """Keep a page's console errors and warnings in ``st.console``; count its errors and script errors."""
+
+    def console(msg) -> None:
+        if msg.type == "error":
+            st.console_errors += 1
+        if msg.type in ("error", "warning"):
+            st.console.append(f"{time.monotonic() - t_open:6.1f} s {msg.type}: {msg.text[:300]}")
+
+    page.on("pageerror", lambda exc: st.errors.append(f"script error: {exc}"))
+    page.on("console", console)
+
+
+async def _second_tab(context, url: str, st: Student) -> None:
+    """The student opens the app in a second tab, waits for its figure and closes it (its beforeunload runs)."""
+    tab = await context.new_page()
+    _count_console(tab, st, time.monotonic())
+    try:
+        await _load(tab, st, "tab", url)
+    finally:
+        await tab.close(run_before_unload=True)
+
+
+def _events(behaviour: str, index: int, rng: random.Random, students: int, start: float, end: float) -> list:
+    """A "real" student's reload and second tab: (monotonic time, kind), between ``start`` and 30 s before ``end``."""
+    if behaviour == "steady" or end - 30.0 <= start:
+        return []
+    events = [(rng.uniform(start, end - 30.0), "reload")]
+    if index in _chosen(students, SECOND_TAB_SHARE, salt=1):
+        events.append((rng.uniform(start, end - 30.0), "tab"))
+    return sorted(events)
+
+
+def _chosen(students: int, share: float, salt: int) -> set[int]:
+    """``round(share * students)`` of the students, the same ones for a given class size."""
+    count = round(share * students)
+    return set(random.Random(f"{students}:{salt}").sample(range(students), count))
+
+
 async def _student(
     browser,
     url: str,
@@ -368,21 +448,15 @@ async def _student(
     rng: random.Random,
     invalid: bool,
     interval: tuple[float, float],
+    behaviour: str = "steady",
+    students: int = 1,
 ) -> None:
     await asyncio.sleep(arrive_s)
     context = await browser.new_context(viewport={"width": 1400, "height": 1000})  # a browser of its own
     await context.add_init_script(_CLOCK_JS)
     page = await context.new_page()
-    page.on("pageerror", lambda exc: st.errors.append(f"script error: {exc}"))
     t_open = time.monotonic()
-    page.on(
-        "console",
-        lambda msg: (
-            st.console.append(f"{time.monotonic() - t_open:6.1f} s {msg.type}: {msg.text[:300]}")
-            if msg.type in ("error", "warning")
-            else None
-        ),
-    )
+    _count_console(page, st, t_open)
     frames = {"sent": 0, "received": 0, "last": ""}  # the kernel's websocket: what a stalled page last heard
 
     def frame(kind: str, payload: str | bytes) -> None:
@@ -403,21 +477,11 @@ async def _student(
     page.on("requestfinished", lambda r: pending.pop(r, None))
     page.on("requestfailed", lambda r: pending.pop(r, None))
     try:
-        t0, t0_unix = time.monotonic(), time.time()
-        await page.goto(url, timeout=FIRST_TIMEOUT_S * 1000)
-        state, gen, src = await _wait_state(page, 0, None, FIRST_TIMEOUT_S)
-        if state != "ready":
-            st.errors.append(f"first figure: {await page.inner_text(_STATE)}")
+        loaded = await _load(page, st, "first", url)
+        if loaded is None:
             return
-        st.first_at, seen_unix = time.monotonic(), time.time()
-        st.first_s = st.first_at - t0
-        shown, html, connected, origin = (
-            float(x) if isinstance(x, int | float) and math.isfinite(x) else None
-            for x in await page.evaluate(_FIRST_READ_JS, [gen, src])
-        )
-        st.first_page_s, st.html_page_s, st.connected_page_s = shown, html, connected
-        if shown is not None and origin is not None:
-            st.start_lag_s, st.seen_lag_s = origin - t0_unix, seen_unix - (origin + shown)
+        gen, src = loaded
+        events = _events(behaviour, st.index, rng, students, st.first_at + 5.0, end)
         if invalid:
             css, value, message = INVALID
             await _set_slider(page, css, value)
@@ -431,6 +495,17 @@ async def _student(
         while True:
             now = time.monotonic()
             wait = rng.uniform(*interval)
+            if events and events[0][0] < now + wait:  # a reload or a second tab comes first
+                at, kind = events.pop(0)
+                await asyncio.sleep(max(0.0, at - now))
+                if kind == "tab":
+                    await _second_tab(context, url, st)
+                    continue
+                loaded = await _load(page, st, "reload", None)
+                if loaded is None:
+                    break
+                gen, src = loaded
+                continue
             if now + wait > end:
                 if st.updates_s:
                     break
@@ -465,7 +540,7 @@ async def _student(
         st.errors.append(f"{type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''} (page: {status})")
     finally:
         st.left_at = time.monotonic()
-        await context.close()  # the tab closes: its websocket too, and Voila culls the kernel
+        await context.close()  # the tab closes: its websocket too, and the server frees the kernel
 
 
 def _autogroup(pid: int) -> str | None:
@@ -516,6 +591,7 @@ async def _run_students(
     interval: tuple[float, float],
     home: Path,
     server_pid: int,
+    behaviour: str = "steady",
 ) -> list[Student]:
     from playwright.async_api import async_playwright
 
@@ -523,6 +599,10 @@ async def _run_students(
     spread = min(ARRIVAL_S, seconds / 3)
     arrivals = sorted(rng.uniform(0, spread) for _ in range(students))
     arrivals[0] = 0.0
+    if behaviour == "real":  # the late ones arrive within 10 s of LATE_S (or of two thirds of a shorter run)
+        late_at = min(LATE_S, 2 * seconds / 3)
+        for i in _chosen(students, LATE_SHARE, salt=2) - {0}:
+            arrivals[i] = late_at + rng.uniform(0.0, 10.0)
     env = {
         **os.environ,
         "HOME": str(home),
@@ -555,6 +635,8 @@ async def _run_students(
                         random.Random(rng.random()),
                         st.index < invalid,
                         interval,
+                        behaviour,
+                        students,
                     )
                     for st in roster
                 )
@@ -588,6 +670,7 @@ def bench_classroom(
     verbose: bool = True,
     cull_idle_s: float = CULL_S,
     log_path: str | Path | None = None,
+    behaviour: str = "steady",
 ) -> dict:
     """Serve a class of ``students`` on loopback and drive them in headless Chromium for ``minutes``.
 
@@ -611,14 +694,20 @@ def bench_classroom(
         the bench waits for the kernels of the closed pages to be shut down.
     log_path : path, optional
         Where to keep the server's log (default: a temporary file, printed on failure).
+    behaviour : str
+        One of :data:`BEHAVIOURS`: "steady" (one page each) or "real" (reloads, second tabs and
+        late arrivals).
 
     Returns
     -------
     dict
-        ``first`` and ``update`` (dicts with n, median, p95, worst, in s), ``first_page`` (the
-        first figures by the page's clock), ``html_page`` and ``connected_page`` (by the page's
-        clock, when its HTML had arrived and when its websocket to the kernel opened), ``start_lag`` and
-        ``seen_lag`` (the bench's part of ``first``: from its goto to the page's navigation starting,
+        ``first`` and ``update`` (dicts with n, median, p95, worst, in s; ``first`` over every page
+        load: first loads, reloads and second tabs), ``first_page`` (the same by the page's clock),
+        ``reloads`` and ``tabs`` (how many of those loads were reloads and second tabs),
+        ``console_errors`` (the pages' console errors), ``behaviour``, ``html_page`` and
+        ``connected_page`` (of the first loads, by the page's clock, when its HTML had arrived and
+        when its websocket to the kernel opened), ``start_lag`` and ``seen_lag`` (of the first
+        loads, the bench's part of ``first``: from its goto to the page's navigation starting,
         and from the figure shown to the bench seeing it), ``update_settled``
         (the changes made once every student had their first figure), ``update_page`` (the
         updates by the page's clock), ``update_kernel`` (their kernel's part), ``hit_rate``,
@@ -636,6 +725,8 @@ def bench_classroom(
         raise ValueError(f"minutes must be > 0, got {minutes!r}")
     if not 0 <= invalid <= students:
         raise ValueError(f"invalid must be between 0 and students ({students}), got {invalid!r}")
+    if behaviour not in BEHAVIOURS:
+        raise ValueError(f"behaviour must be one of {', '.join(BEHAVIOURS)}, got {behaviour!r}")
     if not (0 < interval[0] <= interval[1]):
         raise ValueError(f"interval must be (low, high) with 0 < low <= high, got {interval!r}")
     if not (CHROMIUM.is_file() and os.access(CHROMIUM, os.X_OK)):
@@ -659,7 +750,7 @@ def bench_classroom(
         log_file = Path(log_path) if log_path else scratch / "voila.log"
         results = ClassResults(settings.directory / "results")
         say(
-            f"classroom bench: {students} students for {minutes:g} min (seed {seed}), {kernels} kernels, "
+            f"classroom bench: {students} {behaviour} students for {minutes:g} min (seed {seed}), {kernels} kernels, "
             f"{settings.slots} solve(s) at a time, port {port}"
         )
         loop_s = host_loop_s()
@@ -686,13 +777,14 @@ def bench_classroom(
                     tuple(interval),
                     scratch,
                     proc.pid,
+                    behaviour,
                 )
             )
             wall = time.monotonic() - t0
             sampler._sample_generator()
             sampler.stop()
             kernels_left = _wait_kernels(
-                proc.pid, SPARE_KERNELS, timeout=settings.cull_idle_s + 2 * settings.cull_interval_s + 30
+                proc.pid, settings.spares, timeout=settings.disconnect_grace_s + 2 * settings.cull_interval_s + 30
             )
         except BaseException:
             if log_file.is_file():
@@ -709,8 +801,10 @@ def bench_classroom(
     hits, misses, figures_reused, figures_drawn = (
         lookups1[k] - lookups0[k] for k in ("hits", "misses", "figures_reused", "figures_drawn")
     )
-    first = _stats([s.first_s for s in roster if s.first_s is not None])
-    first_page = _stats([s.first_page_s for s in roster if s.first_page_s is not None])
+    first = _stats([t for s in roster for t in s.loads_s])  # every page load, reloads and second tabs too
+    first_page = _stats([t for s in roster for t in s.loads_page_s])
+    kinds = [k for s in roster for k in s.loads_kind]
+    console_errors = sum(s.console_errors for s in roster)
     html_page = _stats([s.html_page_s for s in roster if s.html_page_s is not None])
     connected_page = _stats([s.connected_page_s for s in roster if s.connected_page_s is not None])
     start_lag = _stats([s.start_lag_s for s in roster if s.start_lag_s is not None])
@@ -727,6 +821,11 @@ def bench_classroom(
     missing = [s.index for s in roster if s.first_s is None]
     cpu = (sampler.server_cpu_s - sampler._server0) / students / (wall / 60)
     out = dict(
+        behaviour=behaviour,
+        reloads=kinds.count("reload"),
+        tabs=kinds.count("tab"),
+        console_errors=console_errors,
+        spares=settings.spares,
         first=first,
         first_page=first_page,
         html_page=html_page,
@@ -757,7 +856,10 @@ def bench_classroom(
         students=roster,
         slots=settings.slots,
     )
-    say(f"\n{students} students, {wall:.0f} s:")
+    say(
+        f"\n{students} {behaviour} students, {wall:.0f} s: {len(kinds)} page loads "
+        f"({out['reloads']} reloads, {out['tabs']} second tabs)"
+    )
     for name, st in (
         ("time to first figure", first),
         ("  by the page's clock", first_page),
@@ -777,6 +879,7 @@ def bench_classroom(
     say(f"  cache hit rate             {out['hit_rate']:.0%} ({hits} hits, {misses} solves)")
     say(f"  figures                    {figures_drawn} drawn, {figures_reused} sent as the class had drawn them")
     say(f"  errors                     {len(errors)}" + "".join(f"\n    {e}" for e in errors[:20]))
+    say(f"  console errors             {console_errors}")
     for failed in [st for st in roster if st.errors][:3]:  # what the first failing pages logged
         say(f"  student {failed.index}'s page logged:" + "".join(f"\n    {line}" for line in failed.console[-8:]))
     if missing:
@@ -786,8 +889,8 @@ def bench_classroom(
         f"({out['pss_gb']:.2f} GB PSS, shared pages counted once); median kernel {out['kernel_rss_mb']:.0f} MB RSS"
     )
     say(
-        f"  kernels after the tabs closed: {kernels_left} (the pool's {SPARE_KERNELS} spare(s) and any not shut down "
-        f"within {settings.cull_idle_s:g} s + the cull interval)"
+        f"  kernels after the tabs closed: {kernels_left} (the pool's {settings.spares} spare(s) and any not shut "
+        f"down within {settings.disconnect_grace_s:g} s + the cull interval)"
     )
     say(f"  server CPU per student     {cpu:.2f} CPU-s per minute ({cpu / 60:.1%} of a core)")
     say(
@@ -807,6 +910,9 @@ def bench_classroom(
 RECORDS = Path(__file__).parent / "data" / "classroom-bench.json"
 #: The figures of a run kept in a record (the rest of :func:`bench_classroom`'s result is per student).
 _RECORDED = (
+    "reloads",
+    "tabs",
+    "console_errors",
     "first",
     "first_page",
     "html_page",
@@ -868,11 +974,16 @@ def record_of(outs: dict | Sequence[dict], minutes: float, seed: int, invalid: i
     sizes = [len(o["students"]) for o in outs]
     if len(set(sizes)) != 1:
         raise ValueError(f"record_of needs one or more runs of one class size, got runs of {sizes} students")
+    behaviours = {o["behaviour"] for o in outs}
+    if len(behaviours) != 1:
+        raise ValueError(f"record_of needs runs of one behaviour, got {sorted(behaviours)}")
+    behaviour = behaviours.pop()
     runs = [_run_figures(o) for o in outs]
     median = sorted(range(len(runs)), key=lambda i: runs[i]["first_page"]["p95"])[len(runs) // 2]
     students = sizes[0]
     return dict(
         students=students,
+        behaviour=behaviour,
         minutes=minutes,
         seed=seed,
         **{**runs[median], "errors": sum(r["errors"] for r in runs)},
@@ -889,23 +1000,30 @@ def record_of(outs: dict | Sequence[dict], minutes: float, seed: int, invalid: i
         invalid=invalid,
         command=(
             f"python -m ueejam bench-classroom --students {students} --minutes {minutes:g} "
-            f"--seed {seed} --invalid {invalid} --repeat {len(runs)}"
+            f"--seed {seed} --invalid {invalid} --behaviour {behaviour} --repeat {len(runs)}"
         ),
         date=datetime.now(UTC).isoformat(timespec="seconds"),
     )
 
 
+def _record_key(record: dict) -> tuple[int, int]:
+    return record["students"], BEHAVIOURS.index(record["behaviour"])
+
+
 def save_record(record: dict, path: str | Path = RECORDS) -> None:
-    """Add ``record`` to the records at ``path``, replacing the one of the same class size."""
+    """Add ``record`` to the records at ``path``, replacing the one of the same class size and behaviour."""
     path = Path(path)
-    records = [r for r in load_records(path) if r["students"] != record["students"]] if path.is_file() else []
-    records = sorted([*records, record], key=lambda r: r["students"])
+    key = _record_key(record)
+    records = [r for r in load_records(path) if _record_key(r) != key] if path.is_file() else []
+    records = sorted([*records, record], key=_record_key)
     path.write_text(json.dumps(records, indent=1) + "\n")
 
 
 def load_records(path: str | Path = RECORDS) -> list[dict]:
-    """The recorded runs at ``path``, smallest class first."""
-    return sorted(json.loads(Path(path).read_text()), key=lambda r: r["students"])
+    """The recorded runs at ``path``, smallest class first, steady before real (a record without a
+    ``behaviour``, from before the behaviours, is "steady")."""
+    records = [{"behaviour": "steady", **r} for r in json.loads(Path(path).read_text())]
+    return sorted(records, key=_record_key)
 
 
 def class_needs(record: dict, students: int, spare: int = SPARE_KERNELS) -> dict:
