@@ -42,6 +42,7 @@ from __future__ import annotations
 
 import asyncio
 import os
+import weakref
 from datetime import timedelta
 
 from jupyter_server._tz import utcnow
@@ -96,6 +97,7 @@ class ClassKernelManager(AsyncMappingKernelManager):
         self._niced: dict[str, int] = {}  # refill kernel id -> its process id, while it runs niced
         self._unniced_starts = 0  # refills to start at full priority (a page is waiting for them)
         self._renice_refused = False
+        self._watched: weakref.WeakSet = weakref.WeakSet()  # pool tasks whose failure is logged
         if hasattr(type(self), "get_rendered_notebook"):  # Voila's pooling manager, built on this class
             self._wrap_voila_pool()
 
@@ -175,9 +177,7 @@ class ClassKernelManager(AsyncMappingKernelManager):
                 self.log.warning("%s: the pool of %s is not refilled for now", self.full_message(), notebook_name)
                 return
             voila_fill(delay=delay, notebook_name=notebook_name, **kwargs)
-            for pool in self._pools.values():
-                for task in pool:
-                    task.add_done_callback(self._retrieve)
+            self._watch_pools()
             if self._initial_pool is None:  # Voila's first fill: the class's pool; from now on, the spares
                 self._initial_pool = sum(len(p) for p in self._pools.values())
                 if self.spare_kernels >= 0:
@@ -199,8 +199,7 @@ class ClassKernelManager(AsyncMappingKernelManager):
                     raise ClassFull(message)
                 if not pool:
                     voila_fill(delay=0, notebook_name=notebook_name)
-                    for task in pool:
-                        task.add_done_callback(self._retrieve)
+                    self._watch_pools()
                 self._unniced_starts = len(pool)  # a student waits: what starts now, starts at full priority
                 for kernel_id in list(self._niced):
                     self._unnice(kernel_id)
@@ -209,6 +208,13 @@ class ClassKernelManager(AsyncMappingKernelManager):
             return out
 
         self.fill_if_needed, self.get_rendered_notebook = fill_if_needed, get_rendered_notebook
+
+    def _watch_pools(self) -> None:
+        for pool in self._pools.values():
+            for task in pool:
+                if task not in self._watched:
+                    self._watched.add(task)
+                    task.add_done_callback(self._retrieve)
 
     def _retrieve(self, task: asyncio.Task) -> None:
         """A pool task's failure is the page's (or the next refill's) business, not an unretrieved exception."""
