@@ -480,6 +480,12 @@ def test_a_kernel_whose_page_left_is_shut_down_after_the_grace_unless_the_page_r
     assert km.page_left("a") and not km.page_left("b")
     km.disconnect_grace = 0.0
     assert not km.page_left("a")  # 0: jupyter_server's idle culler only
+    import asyncio
+
+    # a kernel shut down during a cull pass (by its page's unload beacon) is skipped, not looked up (a KeyError
+    # and a traceback in the server's log, in a class of 30 with reloads)
+    del km._kernels["a"]
+    assert asyncio.run(km.cull_kernel_if_idle("a")) is None and "a" not in km._disconnected_at
 
 
 def _ready(kernel_id: str) -> concurrent.futures.Future:

@@ -298,6 +298,9 @@ class ClassKernelManager(AsyncMappingKernelManager):
 
     async def cull_kernel_if_idle(self, kernel_id: str):
         """jupyter_server's rule, except for a kernel whose page is still loading, and a page that left."""
+        if kernel_id not in self._kernels:  # shut down during this pass (a page's unload beacon): nothing to cull
+            self._forget(kernel_id)
+            return None
         if self.awaits_its_page(kernel_id):
             return None
         if self.page_left(kernel_id):
