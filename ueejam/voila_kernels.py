@@ -205,6 +205,9 @@ class ClassKernelManager(AsyncMappingKernelManager):
                     self._unnice(kernel_id)
             out = await voila_get(notebook_name, *args, **kwargs)
             self._unnice(out[2])
+            # safe from the culler until its page connects: a refill handed out between two cull passes
+            # was never seen in the pool by note_handed_out, and was culled under a page still loading
+            self._awaiting_page.setdefault(out[2], utcnow())
             return out
 
         self.fill_if_needed, self.get_rendered_notebook = fill_if_needed, get_rendered_notebook
