@@ -401,11 +401,91 @@ def test_the_single_visitor_voila_json_waits_for_the_notebook_s_output_as_the_cl
         ("port", 70000, "port must be at most 65535"),
         ("slots", 0, "slots must be an integer >= 1"),
         ("cull_idle_s", 0, "cull_idle_s must be > 0"),
+        ("spares", 0, "spares must be an integer >= 1"),
+        ("memory_limit_gb", 0.0, "memory_limit_gb must be > 0 GB"),
+        ("disconnect_grace_s", -1.0, "disconnect_grace_s must be > 0 s"),
+        ("memory_limit_gb", 1.0, r"kernels must be at most 4 \(memory_limit_gb 1.00 GB at 210 MB a kernel\), got 32"),
     ],
 )
 def test_bad_server_settings_are_refused(tmp_path, field, value, message):
     with pytest.raises(ValueError, match=message):
         ServerSettings(directory=tmp_path, **{field: value})
+
+
+def test_the_kernel_limit_comes_from_the_machine_s_memory_and_the_measured_kernel_size(tmp_path):
+    import psutil
+
+    from ueejam.classroom.records import load_records
+    from ueejam.classroom.server import KERNEL_RSS_MB, MEMORY_SHARE, TEMPLATE, machine_memory_gb
+
+    s = ServerSettings(directory=tmp_path, kernels=2)
+    assert s.memory_limit_gb == pytest.approx(MEMORY_SHARE * psutil.virtual_memory().total / 1e9, rel=1e-9)
+    assert s.max_kernels == int(MEMORY_SHARE * machine_memory_gb() * 1e3 // KERNEL_RSS_MB)
+    assert ServerSettings(directory=tmp_path, kernels=1, memory_limit_gb=0.3).max_kernels == 1
+    measured = [run["kernel_rss_mb"] for record in load_records() for run in record["runs"]]
+    assert max(measured) <= KERNEL_RSS_MB <= 1.05 * max(measured)  # the recorded kernels' size, rounded up
+    argv = s.argv()
+    for flag in (
+        f"--ClassKernelManager.max_kernels={s.max_kernels}",
+        f"--ClassKernelManager.spare_kernels={s.spares}",
+        f"--VoilaConfiguration.template={TEMPLATE}",
+        "--Voila.tornado_settings=disable_check_xsrf=True",
+    ):
+        assert flag in argv
+    template = Path(s.environment({})["JUPYTER_PATH"].split(os.pathsep)[0]) / "voila" / "templates" / TEMPLATE
+    assert (template / "index.html.j2").is_file() and (template / "conf.json").is_file()
+
+
+def test_a_kernel_past_the_limit_is_refused_in_words_and_the_log_says_so(caplog):
+    """What a page that finds no kernel and no room gets: Voila's error page with these words, at once."""
+    pytest.importorskip("jupyter_server")
+    import asyncio
+
+    from ueejam.classroom.voila_kernels import CLASS_FULL, ClassFull, ClassKernelManager
+
+    km = ClassKernelManager(max_kernels=2, memory_limit_gb=0.42)
+    km._kernels = {"a": object()}
+    assert not km.is_full()
+    km._kernels["b"] = object()
+    assert km.is_full() and km.kernel_count() == 2
+    with pytest.raises(ClassFull) as refused:
+        asyncio.run(km.start_kernel(kernel_name="python3"))
+    assert refused.value.status_code == 503
+    assert refused.value.reason.startswith(f"{CLASS_FULL}: this server runs 2 kernels")
+    assert "memory limit (0.4 GB)" in refused.value.reason
+    assert refused.value.log_message % refused.value.args == refused.value.reason  # the error page's message
+    assert ClassKernelManager().max_kernels == 0 and not ClassKernelManager().is_full()  # 0: no limit
+
+
+def test_a_kernel_whose_page_left_is_shut_down_after_the_grace_unless_the_page_reconnects():
+    pytest.importorskip("jupyter_server")
+    from ueejam.classroom.voila_kernels import ClassKernelManager
+
+    km = ClassKernelManager(disconnect_grace=10.0)
+    km._kernels = {"a": object(), "b": object()}
+    km._kernel_connections = {"a": 0, "b": 0}
+    assert not km.page_left("a")  # never connected: jupyter_server's idle rule
+    km.notify_connect("a")
+    km.notify_connect("a")  # two tabs' sockets: one closing is not the page leaving
+    km.notify_disconnect("a")
+    assert "a" not in km._disconnected_at and not km.page_left("a")
+    km.notify_disconnect("a")
+    assert not km.page_left("a")  # within the grace
+    km._disconnected_at["a"] -= timedelta(seconds=11)
+    assert km.page_left("a")
+    km.notify_connect("a")  # the page came back
+    assert not km.page_left("a")
+    km.notify_disconnect("a")
+    km._disconnected_at["a"] -= timedelta(seconds=11)
+    assert km.page_left("a") and not km.page_left("b")
+    km.disconnect_grace = 0.0
+    assert not km.page_left("a")  # 0: jupyter_server's idle culler only
+    import asyncio
+
+    # a kernel shut down during a cull pass (by its page's unload beacon) is skipped, not looked up (a KeyError
+    # and a traceback in the server's log, in a class of 30 with reloads)
+    del km._kernels["a"]
+    assert asyncio.run(km.cull_kernel_if_idle("a")) is None and "a" not in km._disconnected_at
 
 
 def _ready(kernel_id: str) -> concurrent.futures.Future:
@@ -450,16 +530,19 @@ def _record(students: int, **over) -> dict:
     return {**base, **over}
 
 
-def test_recorded_runs_replace_the_run_of_the_same_class_size(tmp_path):
+def test_recorded_runs_replace_the_run_of_the_same_class_size_and_behaviour(tmp_path):
+    import json
+
     from ueejam.classroom.records import load_records, save_record
 
     path = tmp_path / "runs.json"
-    save_record(_record(30, errors=3), path)
-    save_record(_record(10), path)
-    save_record(_record(30, errors=0), path)
+    path.write_text(json.dumps([_record(30, errors=3)]))  # recorded before the behaviours: steady
+    save_record(_record(10, behaviour="steady"), path)
+    save_record(_record(30, errors=1, behaviour="real"), path)
+    save_record(_record(30, errors=0, behaviour="steady"), path)
     runs = load_records(path)
-    assert [r["students"] for r in runs] == [10, 30]
-    assert runs[1]["errors"] == 0
+    assert [(r["students"], r["behaviour"]) for r in runs] == [(10, "steady"), (30, "steady"), (30, "real")]
+    assert [r["errors"] for r in runs[1:]] == [0, 1]
 
 
 def _run(students: int, first_p95: float, errors: int = 0, seen: float = 0.0) -> dict:
@@ -471,7 +554,9 @@ def _run(students: int, first_p95: float, errors: int = 0, seen: float = 0.0) ->
     out["first_page"] = dict(n=students, median=first_p95 / 2, p95=first_p95, worst=first_p95 + 1)
     out["first"] = {k: v + seen for k, v in out["first_page"].items() if k != "n"} | {"n": students}
     out["host_loop_s"], out["steal"] = 1.25, 0.02
-    return {**out, "students": [None] * students, "errors": ["e"] * errors, "load_average": (1.0, 1.0, 1.0)}
+    out["reloads"], out["tabs"], out["console_errors"] = students, 0, 0
+    out["behaviour"], out["load_average"] = "steady", (1.0, 1.0, 1.0)
+    return {**out, "students": [None] * students, "errors": ["e"] * errors}
 
 
 def test_a_record_keeps_every_run_and_the_figures_of_its_median_run():
@@ -483,7 +568,9 @@ def test_a_record_keeps_every_run_and_the_figures_of_its_median_run():
     assert [r["first_page"]["p95"] for r in record["runs"]] == [23.3, 14.8, 16.3]
     assert [r["first"]["p95"] for r in record["runs"]] == [23.3, 34.8, 16.3]
     assert record["errors"] == 1  # of all runs, not only the median one
-    assert record["command"].endswith("--repeat 3")
+    assert record["command"].endswith("--behaviour steady --repeat 3") and record["behaviour"] == "steady"
+    with pytest.raises(ValueError, match=r"runs of one behaviour, got \['real', 'steady'\]"):
+        record_of([_run(10, 2.0), {**_run(10, 2.0), "behaviour": "real"}], 3.0, 0)
     two = record_of([_run(10, 2.0), _run(10, 3.0)], 3.0, 0)
     assert two["first_page"]["p95"] == 3.0  # of two, the slower
     assert record_of(_run(10, 2.0), 3.0, 0)["runs"][0]["first_page"]["p95"] == 2.0
@@ -517,13 +604,14 @@ def test_bench_classroom_repeat_shows_the_runs_before_a_failed_one_and_records_n
     assert "run 2 of 3 failed; nothing recorded" in out
     lines = out.splitlines()
     at = lines.index("  time to first figure       3.50")  # the bench's view, then the page's clock
-    assert lines[at : at + 6] == [
+    assert lines[at : at + 7] == [
         "  time to first figure       3.50",
         "    by the page's clock      2.50",
         "  change to updated figure   1.50",
         "    by the page's clock      1.25",
         "  host gauge's loop (s)      1.25",
         "  steal                      2.0%",
+        "  console errors             0",
     ]
     assert not path.exists()
 
@@ -550,7 +638,7 @@ def test_the_packaged_runs_are_complete():
     from ueejam.classroom.records import RECORDS, load_records
 
     runs = load_records(RECORDS)
-    assert len({r["students"] for r in runs}) == len(runs) >= 1
+    assert len({(r["students"], r["behaviour"]) for r in runs}) == len(runs) >= 1
     for r in runs:
         read = {"first", "update", "update_settled", "update_kernel", "hit_rate", "errors", "memory_gb"}
         read |= {"cpu_per_student", "machine", "warmup_s", "kernel_rss_mb", "pss_gb", "date", "minutes"}

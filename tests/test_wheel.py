@@ -65,6 +65,7 @@ def test_the_wheel_holds_the_app_and_no_benchmarks(installed):
     wheel, _, _ = installed
     names = zipfile.ZipFile(wheel).namelist()
     assert "ueejam/classroom/explorer-app.ipynb" in names
+    assert "ueejam/classroom/data/jupyter/voila/templates/ueejam/index.html.j2" in names  # no CDN on the page
     assert "ueejam/paper/table1.py" in names and "ueejam/data/table1.csv" in names
     assert not [n for n in names if n.startswith("benchmarks/")]
 

@@ -15,19 +15,29 @@ from pathlib import Path
 RECORDS = Path(__file__).resolve().parents[2] / "benchmarks" / "results" / "classroom-bench.json"
 #: Kernels started beyond one per student (a reload takes a fresh kernel).
 SPARE_KERNELS = 2
+#: How the bench's students behave: "steady" (each opens one page and keeps it) or "real" (they
+#: also reload, open second tabs and arrive late); a record says which.
+BEHAVIOURS = ("steady", "real")
+
+
+def _record_key(record: dict) -> tuple[int, int]:
+    return record["students"], BEHAVIOURS.index(record["behaviour"])
 
 
 def save_record(record: dict, path: str | Path = RECORDS) -> None:
-    """Add ``record`` to the records at ``path``, replacing the one of the same class size."""
+    """Add ``record`` to the records at ``path``, replacing the one of the same class size and behaviour."""
     path = Path(path)
-    records = [r for r in load_records(path) if r["students"] != record["students"]] if path.is_file() else []
-    records = sorted([*records, record], key=lambda r: r["students"])
+    key = _record_key(record)
+    records = [r for r in load_records(path) if _record_key(r) != key] if path.is_file() else []
+    records = sorted([*records, record], key=_record_key)
     path.write_text(json.dumps(records, indent=1) + "\n")
 
 
 def load_records(path: str | Path = RECORDS) -> list[dict]:
-    """The recorded runs at ``path``, smallest class first."""
-    return sorted(json.loads(Path(path).read_text()), key=lambda r: r["students"])
+    """The recorded runs at ``path``, smallest class first, steady before real (a record without a
+    ``behaviour``, from before the behaviours, is "steady")."""
+    records = [{"behaviour": "steady", **r} for r in json.loads(Path(path).read_text())]
+    return sorted(records, key=_record_key)
 
 
 def class_needs(record: dict, students: int, spare: int = SPARE_KERNELS) -> dict:
