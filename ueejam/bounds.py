@@ -110,7 +110,7 @@ def distance_sq_lower_bound(q, q_f: np.ndarray, q_m: np.ndarray, H: float):
     """q^l_{u,m}[n], the tangent of ||q_u[n] - q_m||^2 at q_f, with the UAV's height (eq. 22).
 
     Shape (N, M). The paper's eq. (22) omits H^2; the distance between the UAV at
-    height H and a ground jammer needs it (errata item 2). Pass ``H=0`` for the
+    height H and a ground jammer needs it (:ref:`erratum-height`). Pass ``H=0`` for the
     bound as printed.
     """
     x, y = q[:, 0], q[:, 1]
@@ -368,7 +368,7 @@ def uncertainty_set(scenario: Scenario) -> KnownPositions | Disks:
 
 @dataclass(frozen=True)
 class FreeSpaceTerms:
-    """The paper's channel, D = rho + H^2: (13) and (23) as printed (eq. (23) with H^2, errata item 2).
+    """The paper's channel, D = rho + H^2: (13) and (23) as printed (eq. (23) with H^2, :ref:`erratum-height`).
 
     ``bound_height=False`` leaves H^2 out of (23), the bound as printed in (22).
     """

@@ -145,7 +145,7 @@ def energy_lower_bound(scenario: Scenario) -> float:
     ||v[N]|| the boundary conditions allow. The bound is not always reached (a flight
     cannot cruise at V* and start at v_max), but where it is not positive nothing
     keeps the energy away from 0, and "maximise bits per joule" may have no answer
-    (errata item 3).
+    (:ref:`erratum-delta-k`).
     """
     s = scenario
     V = aircraft.of(s).max_endurance_speed(s)
@@ -195,7 +195,7 @@ class Metrics:
 
     The plain names are physical and do not depend on the slot length: ``throughput_kbit``
     is the data delivered, dt sum_n R[n], and ``energy_efficiency`` is bits per joule.
-    Table I's convention, rates summed over the slots without dt (errata item 1), has its
+    Table I's convention, rates summed over the slots without dt (:ref:`erratum-units`), has its
     own names, ``table1_throughput_kbit`` and ``table1_energy_efficiency``: the objective
     (24) of the paper and the numbers of its Table I. The two EEs differ by the factor dt.
 
@@ -210,7 +210,7 @@ class Metrics:
     energy_efficiency : float
         throughput_kbit / energy_j: the physical EE (kbit/J), independent of dt.
     table1_throughput_kbit : float
-        sum_n R[n] / 1e3: Table I's "sum throughput (kbits)", which omits dt (errata item 1).
+        sum_n R[n] / 1e3: Table I's "sum throughput (kbits)", which omits dt (:ref:`erratum-units`).
     table1_energy_efficiency : float
         table1_throughput_kbit / energy_j: Table I's "kbits/joule", the objective (24)
         (1/dt times the physical EE).
@@ -257,7 +257,7 @@ SUMMARY_KEYS = (
     "max_residual",
 )
 #: A short heading for each key of :meth:`ueejam.Metrics.summary` (tables, the CLI, the explorer): ΣR is Table I's
-#: sum of R[n] without dt (errata item 1), dt·ΣR the data delivered.
+#: sum of R[n] without dt (:ref:`erratum-units`), dt·ΣR the data delivered.
 SUMMARY_LABELS = {
     "average_speed": "speed (m/s)",
     "throughput_kbit": "throughput dt·ΣR (kbit)",

@@ -118,7 +118,7 @@ class SolveOptions:
     ----------
     start : str, Trajectory, Solution, or a list of them
         Starting point(s): "straight" (the constant-velocity line, the initial point of
-        the paper's reference, errata item 5), "over-source" (see
+        the paper's reference, :ref:`erratum-start`), "over-source" (see
         :func:`ueejam.over_source`), "loiter-ccw" and "loiter-cw" (the most
         energy-efficient circle round the source, flown either way, see
         ``ueejam.initial.loiter``), "hover-ccw" and "hover-cw" (a small circle over
@@ -152,7 +152,7 @@ class SolveOptions:
     guarantee : bool
         For "max-ee": never return a trajectory worse than the two benchmarks (solved
         with the same options, or given as ``benchmarks=``), which are feasible points of
-        the Max-EE problem (errata item 6). If the better of them under jamming has a
+        the Max-EE problem (:ref:`erratum-benchmarks`). If the better of them under jamming has a
         higher EE than the SCA results, SCA runs from it too; no SCA step lowers the EE of
         its start, which stays a candidate.
     solver_options : dict
@@ -160,7 +160,7 @@ class SolveOptions:
         :data:`ueejam.subproblem.SOLVER_OPTIONS`, which says why) and Clarabel's defaults.
     bound_height : bool
         Keep H^2 in the jammer-distance bound (22) (default); False uses the bound as
-        printed in the paper (errata item 2).
+        printed in the paper (:ref:`erratum-height`).
     robust : bool
         Beyond the paper: with jammer radii > 0 (``Scenario.jammer_radius``), "max-ee" and
         "max-throughput" design for the worst case, every jammer at the point of its disk

@@ -122,7 +122,7 @@ class Scenario:
     mass : float
         J of Delta_K = J/2 (||v[N]||^2 - ||v[1]||^2) in eq. (9), in kg. The paper gives
         no value; the default 0 makes Delta_K = 0, as in Zeng & Zhang's simulations
-        (errata item 3).
+        (:ref:`erratum-delta-k`).
     v_start, v_end : (float, float) or None
         Fixed velocities of the first and last slot, v[1] and v[N] (m/s); None leaves
         them free, as in the paper.
@@ -131,7 +131,7 @@ class Scenario:
         reproduction) is the printed q[n] = q[n-1] + v[n] dt + a[n] dt^2 / 2, which with
         (2) moves v[n-1] dt + 3/2 a[n] dt^2 per slot; "physical" is constant acceleration
         over the slot, q[n] = q[n-1] + v[n-1] dt + a[n] dt^2 / 2 (Zeng & Zhang 2017),
-        i.e. q[n] = q[n-1] + v[n] dt - a[n] dt^2 / 2 (errata item 4).
+        i.e. q[n] = q[n-1] + v[n] dt - a[n] dt^2 / 2 (:ref:`erratum-kinematics`).
     jammer_radius : float or tuple of float
         Radius r_m (m) of the disk around each listed jammer position in which the jammer
         may really be: one value for all jammers, or one per jammer. 0 (the default) is

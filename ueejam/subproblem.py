@@ -9,7 +9,7 @@ problem
 over Theta = {q, v, a, L, I, tau, d_m}, with lambda a cvxpy Parameter so Dinkelbach's
 inner loop re-solves the same problem.
 
-Units (errata item 7). In SI units the data span 20 orders of magnitude (gains
+Units (:ref:`erratum-numerics`). In SI units the data span 20 orders of magnitude (gains
 near 1e-10, squared distances near 1e6) and the interior-point solver stalls. So the
 solver works in scaled units: lengths in 100 m (squared distances in (100 m)^2), time in
 10 s (velocities in 10 m/s, accelerations in 1 m/s^2), and each slack L[n], I[n], d_m[n]
@@ -33,7 +33,7 @@ from . import aircraft, bounds, model
 from .bounds import rate_lower_bound, speed_sq_lower_bound
 from .scenario import Scenario
 
-LENGTH_UNIT = 100.0  # m: squared distances are in units of (100 m)^2 (errata item 7)
+LENGTH_UNIT = 100.0  # m: squared distances are in units of (100 m)^2 (errata: erratum-numerics)
 TIME_UNIT = 10.0  # s: velocities are in units of 10 m/s and accelerations of 1 m/s^2
 SPEED_UNIT = LENGTH_UNIT / TIME_UNIT
 ACCEL_UNIT = LENGTH_UNIT / TIME_UNIT**2
@@ -259,10 +259,10 @@ def build(scenario: Scenario, point: ExpansionPoint, objective: str = "ee", boun
         The previous iterate (q_f, v_f) with its tight slacks, in SI units.
     objective : {"ee", "throughput"}
         "ee" builds F(lambda) of eq. (25); "throughput" drops the denominator of (24)
-        (the "Max Throughput" benchmark, errata item 6).
+        (the "Max Throughput" benchmark, :ref:`erratum-benchmarks`).
     bound_height : bool
         Include the UAV's height H^2 in the jammer-distance bound (22). False uses the
-        bound as printed, which underestimates every jammer distance by H^2 (errata item 2).
+        bound as printed, which underestimates every jammer distance by H^2 (:ref:`erratum-height`).
     """
     if objective not in OBJECTIVES:
         raise ValueError(f"objective must be one of {OBJECTIVES}, got {objective!r}")
@@ -274,7 +274,7 @@ def build(scenario: Scenario, point: ExpansionPoint, objective: str = "ee", boun
     q_f, v_f = point.q / ell, point.v / u
 
     q, v, a = trajectory_variables(N)
-    # The slacks, each a multiple of its value at the expansion point (errata item 7):
+    # The slacks, each a multiple of its value at the expansion point (errata: erratum-numerics):
     # L[n] = L_f[n] l[n], I[n] = I_f[n] i[n], d_m[n] = d_f[n, m] delta[n, m].
     l = cp.Variable(N, name="l", pos=True)
     i = cp.Variable(N, name="i", pos=True)
@@ -328,7 +328,7 @@ def build(scenario: Scenario, point: ExpansionPoint, objective: str = "ee", boun
 
 
 def _delta_k_upper(s: Scenario, v, v_f: np.ndarray):
-    """Delta_K = J/2 (||v[N]||^2 - ||v[1]||^2), made convex (errata item 3).
+    """Delta_K = J/2 (||v[N]||^2 - ||v[1]||^2), made convex (:ref:`erratum-delta-k`).
 
     ||v[N]||^2 is convex; -||v[1]||^2 is concave and is replaced by minus its tangent at
     v_f[1], an upper bound that is tight at the expansion point. Fixed boundary

@@ -7,7 +7,7 @@
 ipywidgets front end (:mod:`ueejam.classroom.widgets`) runs it in a :class:`~ueejam.classroom.worker.LatestWorker`.
 
 EE is shown in physical kbit per joule, dt * sum R / E, which does not depend on the slot
-length (errata item 1); Table I's sum R / E appears only under the label
+length (:ref:`erratum-units`); Table I's sum R / E appears only under the label
 :data:`TABLE1_LABEL`. With a jammer radius > 0 (beyond the paper) the designs are robust,
 the map shades the disks, and the worst-case EE (``ueejam.evaluate_worst_case``) is shown
 beside the EE at the listed positions. ``python -m benchmarks explorer`` times the re-solves

@@ -1,8 +1,8 @@
 """Table I of the paper: its 12 runs, our numbers beside the paper's, and the checks.
 
 The reproduction uses the paper's setting: Section IV's parameters, dt = 0.5 s,
-Delta_K = 0 (errata item 3), the starts of ``start="auto"`` (the straight line of the
-paper's reference, errata item 5, among them; the loiter starts win the EE designs), and
+Delta_K = 0 (:ref:`erratum-delta-k`), the starts of ``start="auto"`` (the straight line of the
+paper's reference, :ref:`erratum-start`, among them; the loiter starts win the EE designs), and
 for Max EE the guarantee of :func:`ueejam.solve` (never worse than the benchmarks).
 """
 
@@ -177,7 +177,8 @@ def format_table1(rows: list[dict]) -> str:
             line += f" | {p:>10{fmt}} {o:>10{fmt}} {r[f'reldiff_{key}']:>+7.1%}"
         lines.append(line)
     lines.append(
-        "Throughput and EE in Table I's convention: sum_n R[n] without dt (errata item 1); physical kbit/J = EE * dt."
+        "Throughput and EE in Table I's convention: sum_n R[n] without dt (the book's errata, erratum-units); "
+        "physical kbit/J = EE * dt."
     )
     return "\n".join(lines)
 
