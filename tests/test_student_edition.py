@@ -48,8 +48,8 @@ def _cells(page: str) -> list[tuple[str, str]]:
 
 
 def exercises_and_solutions(page: str) -> tuple[list[str], list[list[str]]]:
-    """The exercise labels of a page, and for each solution the lines that show it (text or code) and
-    nothing else on the page does."""
+    """The exercise labels of a page, and for each solution the pieces of text (:func:`snippets`) that
+    show it and that nothing else on the page shows."""
     labels, solutions, outside = [], [], set()
     gated = None  # the lines of the gated solution being read
     for kind, source in _cells(page):
@@ -83,9 +83,9 @@ def exercises_and_solutions(page: str) -> tuple[list[str], list[list[str]]]:
             elif name == "solution-end":
                 solutions.append(gated)
                 gated = None
-    # a line that also stands outside the solutions (a skeleton's line with its comment, say) is not solution text
-    shown = [o for o in outside if o]
-    return labels, [[line for line in sol if not any(line.strip() in o for o in shown)] for sol in solutions]
+    # what also stands outside the solutions (a skeleton's code, the exercise's own words) is not solution text
+    shown = " ".join(" ".join(o.split()) for o in outside if o)
+    return labels, [[s for s in snippets(sol) if s not in shown] for sol in solutions]
 
 
 def snippets(lines: list[str]) -> list[str]:
@@ -159,9 +159,7 @@ def test_student_edition_holds_every_exercise_and_no_solution(student_book):
         problems += [f"{page}: exercise {label} missing" for label in labels if f'id="{label}"' not in markup]
         if re.search(r'class="solution[ "]', markup):
             problems.append(f"{page}: a solution admonition is on the page")
-        problems += [
-            f"{page}: solution text on the page: {s!r}" for sol in solutions for s in snippets(sol) if s in text
-        ]
+        problems += [f"{page}: solution text on the page: {s!r}" for sol in solutions for s in sol if s in text]
     print("\nexercises per page in the student edition:", counts)
     assert sum(counts.values()) >= 20, counts
     assert not problems, "\n".join(problems)
@@ -174,7 +172,6 @@ def test_default_build_shows_the_solutions_the_student_edition_removes(tmp_path)
         _, solutions = exercises_and_solutions(page)
         assert solutions, page
         text = page_text(book / page.replace(".ipynb", ".html"))
-        for sol in solutions:
-            found = snippets(sol)
-            assert found, f"{page}: a solution with no line to look for: {sol[:3]}"
+        for found in solutions:
+            assert found, f"{page}: a solution with no text of its own to look for"
             assert any(s in text for s in found), f"{page}: solution not shown in the default build: {found[:2]}"
