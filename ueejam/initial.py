@@ -3,22 +3,22 @@
 Every function returns a :class:`Trajectory` that satisfies eqs. (1)-(7) of the
 scenario exactly (to solver precision), or raises ValueError saying why it cannot.
 
-- :func:`straight_line`: the constant-velocity flight from start to end (Zeng & Zhang
+- :func:`~ueejam.straight_line`: the constant-velocity flight from start to end (Zeng & Zhang
   2017); closed form, feasible when the speed ||end - start|| / T is in [v_min, v_max].
-- :func:`over_source`: fly to the source, circle it, fly to the end, at a cruise speed
+- :func:`~ueejam.over_source`: fly to the source, circle it, fly to the end, at a cruise speed
   near the minimum-power speed; feasible for any T long enough to get there and back.
-- :func:`loiter`: fly to a circle round the source, loiter on it (either way round),
+- :func:`~ueejam.loiter`: fly to a circle round the source, loiter on it (either way round),
   leave for the end; the circle is Zeng & Zhang's (IEEE TWC 2017, Sec. IV) most
   energy-efficient circular flight, :func:`best_circle`, with the jammers.
-- :func:`hover`: rush to the point of highest rate, circle it at v_min, rush to the end
+- :func:`~ueejam.hover`: rush to the point of highest rate, circle it at v_min, rush to the end
   (what Max Throughput converges to).
 - :func:`hover_source` and :func:`hover_best` (a UAV that hovers, rotary-wing with v_min = 0):
   fly to a point, stop, hover, fly on to the end (:func:`hover_path`); and
   :func:`best_straight`, the straight line with a hover at its point nearest the source at the
   best speed: the closed-form references of a flight with no jammers.
-- :func:`track`: the nearest feasible trajectory to any reference path (a convex
+- :func:`~ueejam.initial.track`: the nearest feasible trajectory to any reference path (a convex
   quadratic program); the others use it when the closed form does not apply.
-- :func:`default_start`: the straight line where it is feasible, else over the source.
+- :func:`~ueejam.default_start`: the straight line where it is feasible, else over the source.
 """
 
 from __future__ import annotations
@@ -73,13 +73,13 @@ def straight_line(scenario: Scenario) -> Trajectory:
     """Fly from start to end at the constant velocity (end - start) / T.
 
     With fixed boundary velocities the constant velocity does not fit, and the nearest
-    feasible trajectory to the line is found with :func:`track`.
+    feasible trajectory to the line is found with :func:`~ueejam.initial.track`.
 
     Raises
     ------
     ValueError
         If that speed is below v_min (T is too long for a straight flight; use
-        :func:`over_source`).
+        :func:`~ueejam.over_source`).
     SolverError
         If no trajectory near the line meets fixed boundary velocities.
     """
@@ -169,7 +169,7 @@ def over_source(scenario: Scenario, cruise_speed: float = 30.0, turn_margin: flo
     flown at one constant speed near ``cruise_speed`` (30 m/s is the speed of minimum
     propulsion power for the paper's c1, c2). The circle's radius keeps the centripetal
     acceleration at ``turn_margin * a_max``. The path is then made exactly feasible
-    with :func:`track`.
+    with :func:`~ueejam.initial.track`.
 
     Raises
     ------
@@ -432,9 +432,9 @@ def loiter(
     [1.1 v_min, 0.9 v_max] does, the loiter speed gives way, the legs flown at the
     speed of most metres per joule, (c2 / c1)^(1/4)); the reference with the best
     ``objective`` ("ee" or "throughput", from :func:`ueejam.evaluate`) is kept and made
-    exactly feasible with :func:`track`.
+    exactly feasible with :func:`~ueejam.initial.track`.
 
-    ``circle`` defaults to :func:`source_circle`, the best circle round the source with
+    ``circle`` defaults to :func:`~ueejam.initial.source_circle`, the best circle round the source with
     the start and end outside it: Zeng & Zhang's energy-efficient circular flight (IEEE
     TWC 2017, Sec. IV).
 
@@ -524,14 +524,15 @@ def best_rate_point(scenario: Scenario) -> np.ndarray:
     return found.x * scale
 
 
-#: Relative loss of rate against the best point that the hover circle of :func:`hover_circle` may cost
+#: Relative loss of rate against the best point that the hover circle of :func:`~ueejam.initial.hover_circle` may cost
 #: (the default outer threshold mu of SCA: a smaller circle gains SCA less than one step's worth).
 HOVER_RATE_LOSS = 1e-3
 
 
 @functools.lru_cache(maxsize=64)
 def hover_circle(scenario: Scenario) -> Circle:
-    """The widest circle over :func:`best_rate_point` whose mean rate is within ``HOVER_RATE_LOSS`` of the point's.
+    """The widest circle over :func:`~ueejam.initial.best_rate_point` whose mean rate is within
+    ``HOVER_RATE_LOSS`` of the point's.
 
     Flown at its speed of least power (:func:`circle_speed`) turning at no more than
     0.8 a_max, and wide enough to turn by at most one radian a slot. For the little
@@ -556,14 +557,14 @@ def hover(scenario: Scenario, turn: str = "ccw") -> Trajectory:
     """Rush to the point of highest rate, circle it, rush to the end: a start for Max Throughput.
 
     Max Throughput's solutions fly at v_max, brake at a_max and hover over
-    :func:`best_rate_point`. This start is :func:`loiter` on :func:`hover_circle`, with
-    legs flown as fast as the time allows (0.9 v_max) and ramps at 0.9 a_max, the
-    reference of the highest sum throughput.
+    :func:`~ueejam.initial.best_rate_point`. This start is :func:`~ueejam.loiter` on
+    :func:`~ueejam.initial.hover_circle`, with legs flown as fast as the time allows
+    (0.9 v_max) and ramps at 0.9 a_max, the reference of the highest sum throughput.
 
     Raises
     ------
     ValueError
-        As :func:`loiter`.
+        As :func:`~ueejam.loiter`.
     """
     if scenario.v_min <= 0:
         raise ValueError("the hover-ccw and hover-cw starts circle at v_min > 0 (a UAV that hovers uses 'hover-best')")
@@ -572,7 +573,7 @@ def hover(scenario: Scenario, turn: str = "ccw") -> Trajectory:
 
 
 def default_start(scenario: Scenario) -> Trajectory:
-    """The straight line where it is feasible (speed >= v_min), else :func:`over_source`."""
+    """The straight line where it is feasible (speed >= v_min), else :func:`~ueejam.over_source`."""
     try:
         return straight_line(scenario)
     except (ValueError, SolverError) as straight_error:
@@ -607,7 +608,7 @@ def hover_path(scenario: Scenario, point, speed: float, label: str = "hover", br
 
     The first leg cruises at ``speed`` and brakes at ``brake`` (default 0.9 a_max) to a stop
     over ``point``; the UAV hovers (v = 0) until the second leg, the first flown backwards
-    from the end, takes it there at time T. Made exactly feasible with :func:`track`.
+    from the end, takes it there at time T. Made exactly feasible with :func:`~ueejam.initial.track`.
 
     Raises
     ------
@@ -654,7 +655,10 @@ def hover_source(scenario: Scenario) -> Trajectory:
 
 
 def hover_best(scenario: Scenario) -> Trajectory:
-    """Rush (0.9 v_max) to above :func:`best_rate_point`, hover, rush to the end: Max Throughput's hover start."""
+    """Rush (0.9 v_max) to above :func:`~ueejam.initial.best_rate_point`, hover, rush to the end.
+
+    Max Throughput's hover start.
+    """
     s = scenario
     p = best_rate_point(s)
     return hover_path(s, p, _fitting_speed(s, p, 0.9 * s.v_max), label="hover at the best point")
@@ -692,8 +696,8 @@ def best_straight(scenario: Scenario) -> Trajectory:
     Along the segment start -> end at speed V in [D / T, v_max] (D = ||end - start||), stopping
     for the spare time T - D / V (less the braking) at the segment's point nearest the source
     (a UAV that hovers); V maximises the EE of this reference (a grid refined by a bounded
-    search), and the result is made feasible with :func:`track`. The constant-velocity
-    :func:`straight_line` (V = D / T) is a candidate too; the better of the two by
+    search), and the result is made feasible with :func:`~ueejam.initial.track`. The constant-velocity
+    :func:`~ueejam.straight_line` (V = D / T) is a candidate too; the better of the two by
     :func:`ueejam.evaluate` is returned.
     """
     s = scenario

@@ -136,7 +136,7 @@ class SolveOptions:
         inside. "merged" makes one convex solve per SCA iteration, with lambda the EE of
         the current point (each step still cannot lower the EE). "coarse-to-fine"
         (default) is "merged" that first converges on ``coarse_dt`` slots, maps the
-        result to the scenario's slots (:func:`ueejam.resample`) and converges there;
+        result to the scenario's slots (:func:`ueejam.algorithms.resample`) and converges there;
         where that first stage does not apply it is "merged", and the solution's options
         say so.
     mu : float
