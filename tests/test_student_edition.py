@@ -76,6 +76,7 @@ def exercises_and_solutions(page: str) -> tuple[list[str], list[list[str]]]:
             i += 1  # the closing fence
             if name == "exercise":
                 labels += [b.split(":label:", 1)[1].strip() for b in body if b.startswith(":label:")]
+                outside.update(b.strip() for b in body)  # the exercise's own words stay on the student's page
             elif name == "solution":
                 solutions.append(body)
             elif name == "solution-start":
