@@ -66,16 +66,30 @@ def shared_cache(tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def executed(tmp_path_factory, shared_cache):
-    """name -> (executed notebook, its working directory); each notebook runs on first use."""
+    """name -> (executed notebook, its working directory); each notebook runs on first use, and
+    ``executed.prefetch(names)`` runs those not run yet two at a time (the book test does, for all)."""
     from notebook_support import NOTEBOOKS, PARAMETERS, run_notebook
 
     root = tmp_path_factory.mktemp("notebooks")
     done = {}
 
+    def run(name: str):
+        workdir = root / name
+        return run_notebook(NOTEBOOKS / f"{name}.ipynb", workdir, PARAMETERS.get(name)), workdir
+
     def get(name: str):
         if name not in done:
-            workdir = root / name
-            done[name] = (run_notebook(NOTEBOOKS / f"{name}.ipynb", workdir, PARAMETERS.get(name)), workdir)
+            done[name] = run(name)
         return done[name]
 
+    def prefetch(names, workers: int = 2) -> None:
+        """Run the notebooks of ``names`` not run yet, ``workers`` at a time (each in a kernel of its own)."""
+        from concurrent.futures import ThreadPoolExecutor
+
+        todo = [name for name in dict.fromkeys(names) if name not in done]
+        with ThreadPoolExecutor(max_workers=workers) as pool:
+            for name, result in zip(todo, pool.map(run, todo)):
+                done[name] = result
+
+    get.prefetch = prefetch
     return get

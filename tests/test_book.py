@@ -79,6 +79,7 @@ def book_source(executed, tmp_path_factory) -> Path:
     config["execute"]["execute_notebooks"] = "off"  # the notebooks were executed by papermill
     (src / "_config.yml").write_text(yaml.safe_dump(config))
     (src / "notebooks").mkdir()
+    executed.prefetch(toc_notebooks())  # two at a time on the two cores; the papermill tests reuse them
     for name in toc_notebooks():
         nb, _ = executed(name)
         nbformat.write(nb, src / "notebooks" / f"{name}.ipynb")
