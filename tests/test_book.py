@@ -45,7 +45,12 @@ WIDTHS = (1280, 800)
 MIN_CONTRAST = 4.5
 #: JavaScript: resolves once MathJax (if the page loads it) has typeset the page.
 #: Pages whose notebooks show no figure.
-NO_FIGURE = ("notebooks/table1.html", "notebooks/modelling-choices.html", "notebooks/roadmap.html")  # pages of tables
+NO_FIGURE = (  # pages of tables
+    "notebooks/table1.html",
+    "notebooks/modelling-choices.html",
+    "notebooks/roadmap.html",
+    "notebooks/beyond-algorithm1.html",
+)
 #: JavaScript: each image's source, displayed width and natural width.
 FIGURES_JS = (
     "els => els.map(e => ({src: e.currentSrc || e.src, shown: e.getBoundingClientRect().width,"
@@ -165,8 +170,19 @@ def _smallest_text(server: str, built_book: Path, src: str) -> float | None:
         data = base64.b64decode(src.split(",", 1)[1])
     else:
         data = (built_book / urllib.parse.unquote(urllib.parse.urlsplit(src).path).lstrip("/")).read_bytes()
+    if data.lstrip()[:5] in (b"<?xml", b"<svg ", b"<!DOC"):  # a drawing (the roadmap's Graphviz diagram): its fonts
+        return _smallest_svg_text(data.decode())
     value = Image.open(io.BytesIO(data)).info.get(plotting.TEXT_PX_KEY)
     return None if value is None else float(value)
+
+
+def _smallest_svg_text(svg: str) -> float | None:
+    """The smallest font of an SVG, in the px of its natural width (1 pt = 4/3 px, as browsers draw it)."""
+    unit = re.search(r"<svg\b[^>]*\swidth=\"[\d.]+(pt|px)?\"", svg)
+    sizes = [float(x) for x in re.findall(r'font-size="([\d.]+)', svg)]
+    if not sizes or unit is None:
+        return None
+    return min(sizes) * (4 / 3 if unit.group(1) == "pt" else 1.0)
 
 
 def test_every_figure_shows_its_smallest_text_at_9_px_or_more(built_book, server):
