@@ -62,7 +62,8 @@ def chromium_page(
     ------
     playwright.sync_api.Page
         With ``page.blocked_requests``: the URLs to other hosts that were aborted, and
-        ``page.console_errors``: (url, message) of each console error or uncaught exception.
+        ``page.console_errors``: (url, message) of each console error, uncaught exception or
+        response with an HTTP error status (its URL named).
     """
     executable = require_chromium()
     from playwright.sync_api import sync_playwright
@@ -86,6 +87,10 @@ def chromium_page(
                 page.console_errors = []
                 page.on("console", lambda m: m.type == "error" and page.console_errors.append((page.url, m.text)))
                 page.on("pageerror", lambda exc: page.console_errors.append((page.url, str(exc))))
+                page.on(  # the console's "Failed to load resource" does not say which: name it
+                    "response",
+                    lambda r: r.status >= 400 and page.console_errors.append((page.url, f"HTTP {r.status}: {r.url}")),
+                )
 
                 def route(r) -> None:
                     if _is_local(r.request.url):

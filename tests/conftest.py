@@ -9,6 +9,9 @@ import ueejam
 #: The marks of the tests left to the full run: they run notebooks or build the book, drive a
 #: browser, serve a class or install the wheel, or reproduce the paper at full size.
 FULL_RUN_ONLY = ("notebook", "browser", "server", "slow")
+#: The notebooks that take longest to run (Figure 5's sweep is about a third of all the
+#: notebooks' time), started first, so that both cores stay busy until the last one ends.
+LONGEST_FIRST = ("figure5", "modelling-choices", "table1")
 
 
 def pytest_addoption(parser):
@@ -87,6 +90,8 @@ def executed(tmp_path_factory, shared_cache):
         from concurrent.futures import ThreadPoolExecutor
 
         todo = [name for name in dict.fromkeys(names) if name not in done]
+        rank = {name: i for i, name in enumerate(LONGEST_FIRST)}
+        todo.sort(key=lambda name: rank.get(name, len(rank)))  # stable: the rest keep their order
         with ThreadPoolExecutor(max_workers=workers) as pool:
             for name, result in zip(todo, pool.map(run, todo)):
                 done[name] = result

@@ -15,6 +15,15 @@ import jupyter_server_mathjax
 STATIC = Path(jupyter_server_mathjax.__file__).parent / "static"
 
 
+#: The rules by which MathJax's NativeMML styles give the hidden MathML of the assistive
+#: extension (for screen readers) its TeX web fonts, which the package does not ship: each
+#: request was a 404 in the console (\mathbb, \mathcal, ...). The visible equations use STIX-Web.
+TEX_WEB_FONT_RULES = (
+    *(f'[class="MJX-tex-{v}"]' for v in ("oldstyle", "oldstyle-bold", "caligraphic", "caligraphic-bold")),
+    *(f'[mathvariant="{v}"]' for v in ("double-struck", "script", "fraktur", "bold-script", "bold-fraktur")),
+)
+
+
 def _use_local(app, config) -> None:
     config.mathjax_path = "mathjax/MathJax.js?config=TeX-AMS-MML_HTMLorMML-full"
     config.mathjax2_config = {
@@ -27,6 +36,7 @@ def _use_local(app, config) -> None:
             # refuses with a console error; a local() source is the same empty font, without a request
             "styles": {"@font-face": {"font-family": "MathJax_Blank", "src": "local('MathJax_Blank')"}},
         },
+        "NativeMML": {"styles": {rule: {"font-family": "inherit"} for rule in TEX_WEB_FONT_RULES}},
         # the classes that myst-nb marks for typesetting (its MathJax 3 setting, in MathJax 2's words)
         "tex2jax": {"processClass": "tex2jax_process|mathjax_process|math|output_area",
                     "ignoreClass": "tex2jax_ignore|mathjax_ignore"},
