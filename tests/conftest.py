@@ -12,6 +12,8 @@ FULL_RUN_ONLY = ("notebook", "browser", "server", "slow")
 #: The notebooks that take longest to run (Figure 5's sweep is about a third of all the
 #: notebooks' time), started first, so that both cores stay busy until the last one ends.
 LONGEST_FIRST = ("figure5", "modelling-choices", "table1")
+#: Notebooks run at a time (each in a kernel of its own, one per core of the 2-core machines CI runs on).
+NOTEBOOK_WORKERS = 2
 
 
 def pytest_addoption(parser):
@@ -23,14 +25,16 @@ def pytest_addoption(parser):
 
 
 def pytest_collection_modifyitems(config, items):
-    if not config.getoption("--fast"):
-        return
-    kept, left = [], []
-    for item in items:
-        (left if any(item.get_closest_marker(m) for m in FULL_RUN_ONLY) else kept).append(item)
-    if left:
-        config.hook.pytest_deselected(items=left)
-        items[:] = kept
+    """``--fast`` leaves out the tests of :data:`FULL_RUN_ONLY`; the tests that read an executed notebook
+    (fixture ``executed``) or are marked slow run last, in their order, while the notebooks run."""
+    if config.getoption("--fast"):
+        kept, left = [], []
+        for item in items:
+            (left if any(item.get_closest_marker(m) for m in FULL_RUN_ONLY) else kept).append(item)
+        if left:
+            config.hook.pytest_deselected(items=left)
+            items[:] = kept
+    items.sort(key=lambda item: "executed" in item.fixturenames or item.get_closest_marker("slow") is not None)
 
 
 @pytest.fixture(scope="session")
@@ -69,32 +73,43 @@ def shared_cache(tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def executed(tmp_path_factory, shared_cache):
-    """name -> (executed notebook, its working directory); each notebook runs on first use, and
-    ``executed.prefetch(names)`` runs those not run yet two at a time (the book test does, for all)."""
+    """name -> (executed notebook, its working directory); each notebook runs on first use, or is
+    waited for if it runs in the background already (``executed.prefetch(names)`` starts those not
+    started yet, :data:`NOTEBOOK_WORKERS` at a time, each in a kernel of its own)."""
+    from concurrent.futures import ThreadPoolExecutor
+
     from notebook_support import NOTEBOOKS, PARAMETERS, run_notebook
 
     root = tmp_path_factory.mktemp("notebooks")
-    done = {}
+    runs = {}  # name -> its run (a Future)
+    pool = ThreadPoolExecutor(max_workers=NOTEBOOK_WORKERS, thread_name_prefix="notebook")
 
     def run(name: str):
         workdir = root / name
         return run_notebook(NOTEBOOKS / f"{name}.ipynb", workdir, PARAMETERS.get(name)), workdir
 
-    def get(name: str):
-        if name not in done:
-            done[name] = run(name)
-        return done[name]
-
-    def prefetch(names, workers: int = 2) -> None:
-        """Run the notebooks of ``names`` not run yet, ``workers`` at a time (each in a kernel of its own)."""
-        from concurrent.futures import ThreadPoolExecutor
-
-        todo = [name for name in dict.fromkeys(names) if name not in done]
+    def prefetch(names) -> None:
+        """Start the notebooks of ``names`` not started yet, the longest first (:data:`LONGEST_FIRST`)."""
         rank = {name: i for i, name in enumerate(LONGEST_FIRST)}
-        todo.sort(key=lambda name: rank.get(name, len(rank)))  # stable: the rest keep their order
-        with ThreadPoolExecutor(max_workers=workers) as pool:
-            for name, result in zip(todo, pool.map(run, todo)):
-                done[name] = result
+        for name in sorted(dict.fromkeys(names), key=lambda name: rank.get(name, len(rank))):  # stable
+            if name not in runs:
+                runs[name] = pool.submit(run, name)
+
+    def get(name: str):
+        prefetch([name])
+        return runs[name].result()  # a notebook that raised fails the test that reads it, with the cell's error
 
     get.prefetch = prefetch
-    return get
+    yield get
+    pool.shutdown(cancel_futures=True)
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _notebooks_in_background(request):
+    """When the book is built in this session (it needs every notebook of _toc.yml), its notebooks
+    start at the session's start and run while the tests that need none run (those that read
+    them go last: :func:`pytest_collection_modifyitems`)."""
+    if any("built_book" in item.fixturenames for item in request.session.items):
+        from notebook_support import toc_notebooks
+
+        request.getfixturevalue("executed").prefetch(toc_notebooks())

@@ -11,6 +11,7 @@ from __future__ import annotations
 import ast
 import base64
 import io
+import re
 from pathlib import Path
 
 import nbformat
@@ -35,7 +36,9 @@ def run_notebook(path: Path, workdir: Path, parameters: dict | None = None, time
             str(out),
             parameters=parameters or {},
             kernel_name="python3",
-            cwd=str(workdir),
+            # the kernel's working directory, given to nbclient: papermill's cwd= changes this whole
+            # process's directory, which notebooks run side by side in threads raced for
+            resources={"metadata": {"path": str(workdir)}},
             progress_bar=False,
             execution_timeout=timeout,
         )
@@ -45,6 +48,13 @@ def run_notebook(path: Path, workdir: Path, parameters: dict | None = None, time
             pytrace=False,
         )
     return nbformat.read(out, as_version=4)
+
+
+def toc_notebooks() -> list[str]:
+    """The notebooks (names) that _toc.yml puts in the book."""
+    files = re.findall(r"file:\s*notebooks/([\w-]+)", (ROOT / "_toc.yml").read_text())
+    assert files, "_toc.yml lists no notebooks"
+    return files
 
 
 def glued(nb) -> dict:

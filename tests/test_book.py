@@ -31,7 +31,7 @@ import numpy as np
 import pytest
 import yaml
 from browser_support import chromium_page, overflowing, serve_directory, text_contrasts
-from notebook_support import ROOT
+from notebook_support import ROOT, toc_notebooks
 from PIL import Image
 
 from ueejam import plotting
@@ -51,21 +51,16 @@ NO_FIGURE = (  # pages of tables
     "notebooks/roadmap.html",
     "notebooks/beyond-algorithm1.html",
 )
-#: JavaScript: each image's source, displayed width and natural width.
-FIGURES_JS = (
-    "els => els.map(e => ({src: e.currentSrc || e.src, shown: e.getBoundingClientRect().width,"
-    " natural: e.naturalWidth}))"
+#: JavaScript: each image's source, whether it loaded, its displayed width and its natural width.
+IMAGES_JS = (
+    "els => els.map(e => ({src: e.currentSrc || e.src, ok: e.complete && e.naturalWidth > 0,"
+    " shown: e.getBoundingClientRect().width, natural: e.naturalWidth}))"
 )
+#: A page whose equations must be typeset (MathJax is served by the book: offline).
+MATH_PAGE = "notebooks/system-model.html"
 MATHJAX_DONE = """() => new Promise(done => {
   if (window.MathJax && MathJax.Hub) MathJax.Hub.Register.StartupHook('End', done); else done();
 })"""
-
-
-def toc_notebooks() -> list[str]:
-    """The notebooks (names) that _toc.yml puts in the book."""
-    files = re.findall(r"file:\s*notebooks/([\w-]+)", (ROOT / "_toc.yml").read_text())
-    assert files, "_toc.yml lists no notebooks"
-    return files
 
 
 def jupyter_book() -> str:
@@ -84,8 +79,7 @@ def book_source(executed, tmp_path_factory) -> Path:
     config["execute"]["execute_notebooks"] = "off"  # the notebooks were executed by papermill
     (src / "_config.yml").write_text(yaml.safe_dump(config))
     (src / "notebooks").mkdir()
-    executed.prefetch(toc_notebooks())  # two at a time on the two cores; the papermill tests reuse them
-    for name in toc_notebooks():
+    for name in toc_notebooks():  # run in the background from the session's start (conftest.executed)
         nb, _ = executed(name)
         nbformat.write(nb, src / "notebooks" / f"{name}.ipynb")
     return src
@@ -129,38 +123,56 @@ def _png_name(rel: str) -> str:
     return rel.replace("/", "-").replace(".html", ".png")
 
 
-def test_every_page_fits_its_column_loads_its_images_and_logs_no_error(built_book, server):
-    pages = _pages(built_book)
-    assert len(pages) >= 15, pages
-    problems = []
+@pytest.fixture(scope="module")
+def visits(built_book, server) -> dict:
+    """Every page opened once at each width of :data:`WIDTHS`, as a reader opens it, and screenshot.
+
+    Returns width -> dict with ``pages`` (page -> its ``layout`` (``overflowing``), ``images``
+    (:data:`IMAGES_JS`) and ``math`` (typeset equations found)), ``console_errors`` and
+    ``blocked_requests`` of the whole visit.
+    """
+    out = {}
     for width in WIDTHS:
+        seen = {}
         with chromium_page(width=width, height=900) as page:
-            for rel in pages:
+            for rel in _pages(built_book):
                 _open(page, f"{server}/{rel}")
-                layout = overflowing(page)
-                for o in layout["found"]:
-                    scrolls = "" if o["scroll"] is None else f" (scrolls to {o['scroll']} px)"
-                    problems.append(
-                        f"{width} px, {rel}: {o['tag']}.{o['cls']} is {o['width']} px wide{scrolls} in a "
-                        f"{layout['column']} px column: {o['text']!r}"
-                    )
-                imgs = page.eval_on_selector_all(
-                    "article img",
-                    "els => els.map(e => ({src: e.currentSrc || e.src, ok: e.complete && e.naturalWidth > 0}))",
-                )
-                problems += [f"{width} px, {rel}: image did not load: {i['src'][:80]}" for i in imgs if not i["ok"]]
-                problems += [
-                    f"{width} px, {rel}: image from outside the book: {i['src'][:80]}"
-                    for i in imgs
-                    if not i["src"].startswith((server, "data:"))
-                ]
-                if rel.startswith("notebooks/") and rel not in NO_FIGURE:
-                    assert imgs, f"{rel} shows no figure"
-                if rel == "notebooks/system-model.html":  # MathJax is served by the book: equations typeset offline
-                    page.wait_for_selector(".MathJax, .MathJax_Display, mjx-container", state="attached")
+                math = page.locator(".MathJax, .MathJax_Display, mjx-container").count() > 0
+                seen[rel] = dict(layout=overflowing(page), images=page.eval_on_selector_all("article img", IMAGES_JS))
+                seen[rel]["math"] = math
                 _shot(page, str(width), _png_name(rel))
-            problems += [f"{width} px, {url}: console error: {text}" for url, text in page.console_errors]
-            problems += [f"{width} px: request left the machine: {u}" for u in sorted(set(page.blocked_requests))]
+            out[width] = dict(
+                pages=seen,
+                console_errors=list(page.console_errors),
+                blocked_requests=sorted(set(page.blocked_requests)),
+            )
+    return out
+
+
+def test_every_page_fits_its_column_loads_its_images_and_logs_no_error(visits, server):
+    problems = []
+    for width, visit in visits.items():
+        assert len(visit["pages"]) >= 15, sorted(visit["pages"])
+        for rel, seen in visit["pages"].items():
+            layout, imgs = seen["layout"], seen["images"]
+            for o in layout["found"]:
+                scrolls = "" if o["scroll"] is None else f" (scrolls to {o['scroll']} px)"
+                problems.append(
+                    f"{width} px, {rel}: {o['tag']}.{o['cls']} is {o['width']} px wide{scrolls} in a "
+                    f"{layout['column']} px column: {o['text']!r}"
+                )
+            problems += [f"{width} px, {rel}: image did not load: {i['src'][:80]}" for i in imgs if not i["ok"]]
+            problems += [
+                f"{width} px, {rel}: image from outside the book: {i['src'][:80]}"
+                for i in imgs
+                if not i["src"].startswith((server, "data:"))
+            ]
+            if rel.startswith("notebooks/") and rel not in NO_FIGURE and not imgs:
+                problems.append(f"{width} px, {rel} shows no figure")
+        if not visit["pages"][MATH_PAGE]["math"]:
+            problems.append(f"{width} px, {MATH_PAGE}: no typeset equation")
+        problems += [f"{width} px, {url}: console error: {text}" for url, text in visit["console_errors"]]
+        problems += [f"{width} px: request left the machine: {u}" for u in visit["blocked_requests"]]
     assert not problems, "\n".join(problems)
 
 
@@ -185,26 +197,24 @@ def _smallest_svg_text(svg: str) -> float | None:
     return min(sizes) * (4 / 3 if unit.group(1) == "pt" else 1.0)
 
 
-def test_every_figure_shows_its_smallest_text_at_9_px_or_more(built_book, server):
+def test_every_figure_shows_its_smallest_text_at_9_px_or_more(visits, built_book, server):
     sizes, problems = [], []
-    with chromium_page(width=1280, height=900) as page:
-        for rel in _pages(built_book):
-            _open(page, f"{server}/{rel}")
-            for img in page.eval_on_selector_all("article img", FIGURES_JS):
-                recorded = _smallest_text(server, built_book, img["src"])
-                if recorded is None:
-                    problems.append(f"{rel}: a figure without its text size (not drawn with use_style('book'))")
-                    continue
-                px = recorded * img["shown"] / img["natural"]
-                sizes.append((px, rel))
-                if px < plotting.MIN_TEXT_PX:
-                    problems.append(
-                        f"{rel}: a figure shown {img['shown']:.0f} px wide (drawn {img['natural']} px) "
-                        f"has text of {px:.1f} px"
-                    )
+    for rel, seen in visits[WIDTHS[0]]["pages"].items():  # the laptop's width
+        for img in seen["images"]:
+            recorded = _smallest_text(server, built_book, img["src"])
+            if recorded is None:
+                problems.append(f"{rel}: a figure without its text size (not drawn with use_style('book'))")
+                continue
+            px = recorded * img["shown"] / img["natural"]
+            sizes.append((px, rel))
+            if px < plotting.MIN_TEXT_PX:
+                problems.append(
+                    f"{rel}: a figure shown {img['shown']:.0f} px wide (drawn {img['natural']} px) "
+                    f"has text of {px:.1f} px"
+                )
     if sizes:
         px, rel = min(sizes)
-        print(f"\nsmallest figure text as displayed at 1280 px: {px:.1f} px ({rel}); {len(sizes)} figures")
+        print(f"\nsmallest figure text as displayed at {WIDTHS[0]} px: {px:.1f} px ({rel}); {len(sizes)} figures")
     assert not problems, "\n".join(problems)
 
 
