@@ -18,7 +18,9 @@ import sys
 from pathlib import Path
 
 from ueejam.channel import CHANNELS, FREE_SPACE
-from ueejam.cli import positive_int
+from ueejam.classroom.records import BEHAVIOURS
+from ueejam.classroom.server import SPARES
+from ueejam.cli import int_at_least, positive_int
 from ueejam.scenario import PAPER_CASES
 
 from .host import gauge_line
@@ -73,6 +75,7 @@ def _classroom(args) -> int:
                     invalid=args.invalid,
                     slots=args.slots,
                     behaviour=args.behaviour,
+                    spares=args.spares,
                 )
             )
         except BaseException:
@@ -163,10 +166,17 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--invalid", type=int, default=0, help="students who first try an invalid T (default 0)")
     p.add_argument(
         "--behaviour",
-        choices=("steady", "real"),
+        choices=BEHAVIOURS,
         default="steady",
         help="steady: each student opens one page and keeps it (default); real: each also reloads once at a "
         "random time, a tenth open a second tab, and a tenth arrive two minutes late",
+    )
+    p.add_argument(
+        "--spares",
+        type=int_at_least(0),
+        default=SPARES,
+        help=f"kernels the server keeps ready once the class has started (default {SPARES}, refilled as pages "
+        "take them; 0: none, each page past the pool starts a kernel of its own, on demand)",
     )
     p.add_argument("--slots", type=positive_int, default=None, help="solves at a time (default: one per CPU core)")
     p.add_argument(

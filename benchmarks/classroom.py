@@ -54,7 +54,8 @@ import numpy as np
 import psutil
 
 from ueejam.classroom.records import BEHAVIOURS, SPARE_KERNELS
-from ueejam.classroom.server import ClassResults, ServerSettings, start_server, stop_server
+from ueejam.classroom.server import SPARES, ClassResults, ServerSettings, start_server, stop_server
+from ueejam.classroom.voila_kernels import autogroup
 
 from .host import GAUGE_LOOP, host_loop_s, steal_share
 
@@ -519,14 +520,6 @@ async def _student(
         await context.close()  # the tab closes: its websocket too, and the server frees the kernel
 
 
-def _autogroup(pid: int) -> str | None:
-    """The scheduler's autogroup of a process (Linux with ``sched_autogroup``), or None."""
-    try:
-        return Path(f"/proc/{pid}/autogroup").read_text().split()[0]
-    except (OSError, IndexError):
-        return None
-
-
 def lower_priority(server_pid: int, niceness: int = GENERATOR_NICE) -> int:
     """Renice the load generator: this process's children outside the server's tree; returns how many.
 
@@ -538,7 +531,7 @@ def lower_priority(server_pid: int, niceness: int = GENERATOR_NICE) -> int:
     generator process outside the server's is given the niceness too.
     """
     server = {p.pid for p in _tree(psutil.Process(server_pid))}
-    lowered = {_autogroup(server_pid)}  # the server's group is never lowered; None: no autogroups
+    lowered = {autogroup(server_pid)}  # the server's group is never lowered; None: no autogroups
     count = 0
     for p in psutil.Process().children(recursive=True):
         if p.pid in server:
@@ -548,7 +541,7 @@ def lower_priority(server_pid: int, niceness: int = GENERATOR_NICE) -> int:
             count += 1
         except (psutil.NoSuchProcess, psutil.AccessDenied):
             continue
-        group = _autogroup(p.pid)
+        group = autogroup(p.pid)
         if group not in lowered and group is not None:
             try:
                 Path(f"/proc/{p.pid}/autogroup").write_text(str(niceness))
@@ -647,6 +640,7 @@ def bench_classroom(
     cull_idle_s: float = CULL_S,
     log_path: str | Path | None = None,
     behaviour: str = "steady",
+    spares: int = SPARES,
 ) -> dict:
     """Serve a class of ``students`` on loopback and drive them in headless Chromium for ``minutes``.
 
@@ -673,6 +667,9 @@ def bench_classroom(
     behaviour : str
         One of ``ueejam.classroom.records.BEHAVIOURS``: "steady" (one page each) or "real" (reloads, second tabs and
         late arrivals).
+    spares : int
+        The server's :attr:`~ueejam.classroom.server.ServerSettings.spares`: kernels kept ready once the
+        class has started (0: none, a page past the pool starts a kernel of its own).
 
     Returns
     -------
@@ -722,6 +719,7 @@ def bench_classroom(
             directory=scratch / "class",
             slots=slots or default_slots(),
             cull_idle_s=cull_idle_s,
+            spares=spares,
         )
         log_file = Path(log_path) if log_path else scratch / "voila.log"
         results = ClassResults(settings.directory / "results")
@@ -884,6 +882,7 @@ def bench_classroom(
 # --------------------------------------------------------------------------- recorded measurements
 #: The figures of a run kept in a record (the rest of :func:`bench_classroom`'s result is per student).
 _RECORDED = (
+    "spares",
     "reloads",
     "tabs",
     "console_errors",
@@ -952,6 +951,9 @@ def record_of(outs: dict | Sequence[dict], minutes: float, seed: int, invalid: i
     if len(behaviours) != 1:
         raise ValueError(f"record_of needs runs of one behaviour, got {sorted(behaviours)}")
     behaviour = behaviours.pop()
+    spares = {o["spares"] for o in outs}
+    if len(spares) != 1:
+        raise ValueError(f"record_of needs runs with one number of spare kernels, got {sorted(spares)}")
     runs = [_run_figures(o) for o in outs]
     median = sorted(range(len(runs)), key=lambda i: runs[i]["first_page"]["p95"])[len(runs) // 2]
     students = sizes[0]
@@ -974,7 +976,7 @@ def record_of(outs: dict | Sequence[dict], minutes: float, seed: int, invalid: i
         invalid=invalid,
         command=(
             f"python -m benchmarks classroom --students {students} --minutes {minutes:g} "
-            f"--seed {seed} --invalid {invalid} --behaviour {behaviour} --repeat {len(runs)}"
+            f"--seed {seed} --invalid {invalid} --behaviour {behaviour} --spares {spares.pop()} --repeat {len(runs)}"
         ),
         date=datetime.now(UTC).isoformat(timespec="seconds"),
     )

@@ -335,35 +335,72 @@ def test_a_kernel_finds_its_class_in_the_environment(tmp_path, monkeypatch):
 
 
 # ----------------------------------------------------------------------------- the server's settings
+def _voila_config(settings: ServerSettings):
+    """The server's command line as Voila reads it (its own parser), after checking that every option
+    names a configurable trait of the class it configures (traitlets accepts any name silently)."""
+    from jupyter_client.manager import KernelManager
+    from jupyter_server.services.kernels.kernelmanager import MappingKernelManager
+    from traitlets.config.loader import DeferredConfigString
+    from voila.app import Voila
+    from voila.configuration import VoilaConfiguration
+    from voila.execute import VoilaExecutor
+    from voila.voila_kernel_manager import voila_kernel_manager_factory
+
+    from ueejam.classroom.voila_kernels import ClassKernelManager
+
+    argv = settings.argv()
+    assert argv[:4] == [sys.executable, "-m", "voila", str(settings.notebook)]
+    app = Voila()
+    app.parse_command_line(argv[4:])
+    pooled = voila_kernel_manager_factory(ClassKernelManager, True, 1)
+    classes = [Voila, VoilaConfiguration, VoilaExecutor, KernelManager, MappingKernelManager, ClassKernelManager]
+    traits = {c.__name__: c.class_traits(config=True) for c in classes}
+    traits["VoilaKernelManager"] = pooled.class_traits(config=True)
+    for section, values in app.config.items():
+        unknown = set(values) - set(traits.get(section, {}))
+        assert not unknown, f"--{section}.{sorted(unknown)[0]} configures nothing"
+        for name, value in values.items():  # a class Voila has not loaded yet keeps the text: read it as its trait does
+            if isinstance(value, DeferredConfigString):
+                values[name] = traits[section][name].from_string(value)
+    return app.config
+
+
 def test_the_server_listens_on_loopback_unless_told_otherwise(tmp_path):
     s = ServerSettings(directory=tmp_path)
-    assert s.host == "127.0.0.1" and "--Voila.ip=127.0.0.1" in s.argv()
+    assert s.host == "127.0.0.1" and _voila_config(s).Voila.ip == "127.0.0.1"
     with pytest.raises(ValueError, match=r"not loopback: pass room_network=True \(--room-network\)"):
         ServerSettings(host="0.0.0.0", directory=tmp_path)
     room = ServerSettings(room_network=True, directory=tmp_path)
-    assert room.host == "0.0.0.0" and "--Voila.ip=0.0.0.0" in room.argv()
+    assert room.host == "0.0.0.0" and _voila_config(room).Voila.ip == "0.0.0.0"
 
 
 def test_the_server_preheats_a_pool_culls_and_shares_one_directory(tmp_path):
-    s = ServerSettings(kernels=12, slots=2, directory=tmp_path / "class", port=9000)
-    argv = s.argv()
-    for flag in (
-        "--VoilaConfiguration.preheat_kernel=True",
-        "--VoilaConfiguration.default_pool_size=12",
-        "--port=9000",
-        "--MappingKernelManager.cull_connected=False",
-        "--VoilaConfiguration.show_tracebacks=False",
-        "--VoilaConfiguration.multi_kernel_manager_class=ueejam.classroom.voila_kernels.ClassKernelManager",
-        "--KernelManager.transport=ipc",  # Unix sockets: no TCP ports for a pool to race for
-    ):
-        assert flag in argv
-    assert any(a.startswith("--MappingKernelManager.cull_idle_timeout=") for a in argv)
+    s = ServerSettings(kernels=12, slots=2, directory=tmp_path / "class", port=9000, spares=4)
+    config = _voila_config(s)
+    assert config.Voila.port == 9000
+    assert config.VoilaConfiguration.preheat_kernel is True and config.VoilaConfiguration.default_pool_size == 12
+    manager = config.VoilaConfiguration.multi_kernel_manager_class
+    assert manager == "ueejam.classroom.voila_kernels.ClassKernelManager"
+    assert config.ClassKernelManager.spare_kernels == 4 and config.ClassKernelManager.max_kernels == s.max_kernels
+    assert config.VoilaKernelManager.fill_delay == s.refill_after_s
+    assert config.MappingKernelManager.cull_idle_timeout == s.cull_idle_s
+    assert config.MappingKernelManager.cull_connected is False
+    assert config.KernelManager.transport == "ipc"  # Unix sockets: no TCP ports for a pool to race for
     env = s.environment({})
     assert env[ENV_DIR] == env["UEEJAM_CACHE_DIR"] == str(tmp_path / "class") and env[ENV_SLOTS] == "2"
     assert env["OMP_NUM_THREADS"] == "1"
     import ueejam as package
 
     assert env["PYTHONPATH"].split(os.pathsep)[0] == str(os.path.dirname(os.path.dirname(package.__file__)))
+
+
+def test_a_flag_that_configures_nothing_is_caught(tmp_path, monkeypatch):
+    """The check of :func:`_voila_config` can fail: a misspelt trait is named."""
+    s = ServerSettings(directory=tmp_path)
+    argv = s.argv()
+    monkeypatch.setattr(ServerSettings, "argv", lambda self: [*argv, "--ClassKernelManager.spare_kernel=3"])
+    with pytest.raises(AssertionError, match=r"--ClassKernelManager.spare_kernel configures nothing"):
+        _voila_config(s)
 
 
 def test_a_pool_kernel_waits_for_its_notebook_s_output_and_fails_loudly_past_the_wait(tmp_path):
@@ -373,11 +410,9 @@ def test_a_pool_kernel_waits_for_its_notebook_s_output_and_fails_loudly_past_the
 
     from ueejam.classroom.server import IOPUB_TIMEOUT_S
 
-    argv = ServerSettings(directory=tmp_path / "class").argv()
-    assert f"--VoilaExecutor.iopub_timeout={IOPUB_TIMEOUT_S:g}" in argv
-    assert "--VoilaExecutor.raise_on_iopub_timeout=True" in argv
+    config = _voila_config(ServerSettings(directory=tmp_path / "class"))
+    assert config.VoilaExecutor.iopub_timeout == IOPUB_TIMEOUT_S and config.VoilaExecutor.raise_on_iopub_timeout
     assert IOPUB_TIMEOUT_S > VoilaExecutor.iopub_timeout.default_value  # longer than Voila's own wait
-    assert {"iopub_timeout", "raise_on_iopub_timeout"} <= set(VoilaExecutor.class_traits(config=True))
 
 
 def test_the_single_visitor_voila_json_waits_for_the_notebook_s_output_as_the_class_server_does():
@@ -401,7 +436,7 @@ def test_the_single_visitor_voila_json_waits_for_the_notebook_s_output_as_the_cl
         ("port", 70000, "port must be at most 65535"),
         ("slots", 0, "slots must be an integer >= 1"),
         ("cull_idle_s", 0, "cull_idle_s must be > 0"),
-        ("spares", 0, "spares must be an integer >= 1"),
+        ("spares", -1, "spares must be an integer >= 0"),
         ("memory_limit_gb", 0.0, "memory_limit_gb must be > 0 GB"),
         ("disconnect_grace_s", -1.0, "disconnect_grace_s must be > 0 s"),
         ("memory_limit_gb", 1.0, r"kernels must be at most 4 \(memory_limit_gb 1.00 GB at 210 MB a kernel\), got 32"),
@@ -424,14 +459,10 @@ def test_the_kernel_limit_comes_from_the_machine_s_memory_and_the_measured_kerne
     assert ServerSettings(directory=tmp_path, kernels=1, memory_limit_gb=0.3).max_kernels == 1
     measured = [run["kernel_rss_mb"] for record in load_records() for run in record["runs"]]
     assert max(measured) <= KERNEL_RSS_MB <= 1.05 * max(measured)  # the recorded kernels' size, rounded up
-    argv = s.argv()
-    for flag in (
-        f"--ClassKernelManager.max_kernels={s.max_kernels}",
-        f"--ClassKernelManager.spare_kernels={s.spares}",
-        f"--VoilaConfiguration.template={TEMPLATE}",
-        "--Voila.tornado_settings=disable_check_xsrf=True",
-    ):
-        assert flag in argv
+    config = _voila_config(s)
+    assert config.ClassKernelManager.max_kernels == s.max_kernels and config.VoilaConfiguration.template == TEMPLATE
+    assert config.ClassKernelManager.memory_limit_gb == pytest.approx(s.memory_limit_gb, rel=1e-5)
+    assert config.Voila.tornado_settings == {"disable_check_xsrf": "True"}
     template = Path(s.environment({})["JUPYTER_PATH"].split(os.pathsep)[0]) / "voila" / "templates" / TEMPLATE
     assert (template / "index.html.j2").is_file() and (template / "conf.json").is_file()
 
@@ -530,7 +561,7 @@ def _record(students: int, **over) -> dict:
     return {**base, **over}
 
 
-def test_recorded_runs_replace_the_run_of_the_same_class_size_and_behaviour(tmp_path):
+def test_recorded_runs_replace_the_run_of_the_same_class_size_behaviour_and_spares(tmp_path):
     import json
 
     from ueejam.classroom.records import load_records, save_record
@@ -540,9 +571,18 @@ def test_recorded_runs_replace_the_run_of_the_same_class_size_and_behaviour(tmp_
     save_record(_record(10, behaviour="steady"), path)
     save_record(_record(30, errors=1, behaviour="real"), path)
     save_record(_record(30, errors=0, behaviour="steady"), path)
+    save_record(_record(30, errors=2, behaviour="real", spares=3), path)
+    save_record(_record(30, errors=4, behaviour="real", spares=0), path)  # on demand: a record of its own
+    save_record(_record(30, errors=5, behaviour="real", spares=3), path)  # replaces the one with 2 errors
     runs = load_records(path)
-    assert [(r["students"], r["behaviour"]) for r in runs] == [(10, "steady"), (30, "steady"), (30, "real")]
-    assert [r["errors"] for r in runs[1:]] == [0, 1]
+    assert [(r["students"], r["behaviour"], r["spares"]) for r in runs] == [
+        (10, "steady", None),
+        (30, "steady", None),
+        (30, "real", 3),
+        (30, "real", 0),
+        (30, "real", None),
+    ]
+    assert [r["errors"] for r in runs[1:]] == [0, 5, 4, 1]
 
 
 def _run(students: int, first_p95: float, errors: int = 0, seen: float = 0.0) -> dict:
@@ -555,7 +595,7 @@ def _run(students: int, first_p95: float, errors: int = 0, seen: float = 0.0) ->
     out["first"] = {k: v + seen for k, v in out["first_page"].items() if k != "n"} | {"n": students}
     out["host_loop_s"], out["steal"] = 1.25, 0.02
     out["reloads"], out["tabs"], out["console_errors"] = students, 0, 0
-    out["behaviour"], out["load_average"] = "steady", (1.0, 1.0, 1.0)
+    out["behaviour"], out["spares"], out["load_average"] = "steady", 3, (1.0, 1.0, 1.0)
     return {**out, "students": [None] * students, "errors": ["e"] * errors}
 
 
@@ -568,9 +608,11 @@ def test_a_record_keeps_every_run_and_the_figures_of_its_median_run():
     assert [r["first_page"]["p95"] for r in record["runs"]] == [23.3, 14.8, 16.3]
     assert [r["first"]["p95"] for r in record["runs"]] == [23.3, 34.8, 16.3]
     assert record["errors"] == 1  # of all runs, not only the median one
-    assert record["command"].endswith("--behaviour steady --repeat 3") and record["behaviour"] == "steady"
+    assert record["command"].endswith("--behaviour steady --spares 3 --repeat 3") and record["behaviour"] == "steady"
     with pytest.raises(ValueError, match=r"runs of one behaviour, got \['real', 'steady'\]"):
         record_of([_run(10, 2.0), {**_run(10, 2.0), "behaviour": "real"}], 3.0, 0)
+    with pytest.raises(ValueError, match=r"runs with one number of spare kernels, got \[0, 3\]"):
+        record_of([_run(10, 2.0), {**_run(10, 2.0), "spares": 0}], 3.0, 0)
     two = record_of([_run(10, 2.0), _run(10, 3.0)], 3.0, 0)
     assert two["first_page"]["p95"] == 3.0  # of two, the slower
     assert record_of(_run(10, 2.0), 3.0, 0)["runs"][0]["first_page"]["p95"] == 2.0
@@ -638,7 +680,7 @@ def test_the_packaged_runs_are_complete():
     from ueejam.classroom.records import RECORDS, load_records
 
     runs = load_records(RECORDS)
-    assert len({(r["students"], r["behaviour"]) for r in runs}) == len(runs) >= 1
+    assert len({(r["students"], r["behaviour"], r["spares"]) for r in runs}) == len(runs) >= 1
     for r in runs:
         read = {"first", "update", "update_settled", "update_kernel", "hit_rate", "errors", "memory_gb"}
         read |= {"cpu_per_student", "machine", "warmup_s", "kernel_rss_mb", "pss_gb", "date", "minutes"}
@@ -682,16 +724,38 @@ def test_the_bench_counts_the_server_s_errors_not_its_warnings():
 
 
 @pytest.mark.skipif(not os.path.exists("/proc/self/autogroup"), reason="Linux without sched_autogroup")
+def test_a_refill_kernel_is_lowered_with_its_scheduler_group_and_raised_back():
+    """A kernel runs in a session (and so an autogroup) of its own, where its niceness alone does not
+    count against the server and the other kernels: renice lowers the group too."""
+    from ueejam.classroom.voila_kernels import autogroup, renice
+
+    kernel = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"], start_new_session=True)
+    try:
+        assert autogroup(kernel.pid) != autogroup(os.getpid())  # as jupyter_client starts a kernel
+        renice(kernel.pid, 10)
+        assert os.getpriority(os.PRIO_PROCESS, kernel.pid) == 10
+        assert open(f"/proc/{kernel.pid}/autogroup").read().split()[-1] == "10"
+        if os.geteuid() == 0:  # raising a priority back needs CAP_SYS_NICE
+            renice(kernel.pid, 0)
+            assert os.getpriority(os.PRIO_PROCESS, kernel.pid) == 0
+            assert open(f"/proc/{kernel.pid}/autogroup").read().split()[-1] == "0"
+    finally:
+        kernel.kill()
+        kernel.wait()
+
+
+@pytest.mark.skipif(not os.path.exists("/proc/self/autogroup"), reason="Linux without sched_autogroup")
 def test_the_generator_s_own_sessions_are_lowered_and_the_server_s_is_not():
     """A browser in a session of its own has an autogroup of its own, where a process's niceness
     does not count against the server: lower_priority lowers that group, not the server's."""
-    from benchmarks.classroom import GENERATOR_NICE, _autogroup, lower_priority
+    from benchmarks.classroom import GENERATOR_NICE, lower_priority
+    from ueejam.classroom.voila_kernels import autogroup
 
     sleep = [sys.executable, "-c", "import time; time.sleep(60)"]
     server = subprocess.Popen(sleep)
     browser = subprocess.Popen(sleep, start_new_session=True)  # as Playwright starts Chromium
     try:
-        assert _autogroup(browser.pid) != _autogroup(server.pid) == _autogroup(os.getpid())
+        assert autogroup(browser.pid) != autogroup(server.pid) == autogroup(os.getpid())
         before = open(f"/proc/{server.pid}/autogroup").read()
         lower_priority(server.pid)
         assert open(f"/proc/{browser.pid}/autogroup").read().split()[-1] == str(GENERATOR_NICE)

@@ -15,6 +15,7 @@ import dataclasses
 import sys
 import time
 import tomllib
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -28,12 +29,21 @@ from .scenario import PAPER_CASES, Scenario, paper_case
 from .solution_file import write_solution
 
 
-def positive_int(text: str) -> int:
-    """argparse type: an integer >= 1."""
-    value = int(text)
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be an integer >= 1, got {text}")
-    return value
+def int_at_least(low: int) -> Callable[[str], int]:
+    """An argparse type: an integer >= ``low``."""
+
+    def parse(text: str) -> int:
+        value = int(text)
+        if value < low:
+            raise argparse.ArgumentTypeError(f"must be an integer >= {low}, got {text}")
+        return value
+
+    parse.__name__ = f"integer >= {low}"  # argparse's "invalid <name> value" for a non-integer
+    return parse
+
+
+#: argparse type: an integer >= 1.
+positive_int = int_at_least(1)
 
 
 def _cache(args) -> str | bool | None:
@@ -221,7 +231,7 @@ def main(argv: list[str] | None = None) -> int:
 
     from .classroom.server import add_commands as add_classroom_commands
 
-    add_classroom_commands(sub, positive_int)
+    add_classroom_commands(sub, int_at_least)
 
     args = parser.parse_args(argv)
     try:

@@ -20,12 +20,14 @@ SPARE_KERNELS = 2
 BEHAVIOURS = ("steady", "real")
 
 
-def _record_key(record: dict) -> tuple[int, int]:
-    return record["students"], BEHAVIOURS.index(record["behaviour"])
+def _record_key(record: dict) -> tuple[int, int, int]:
+    spares = record.get("spares")
+    return record["students"], BEHAVIOURS.index(record["behaviour"]), 1 if spares is None else -spares
 
 
 def save_record(record: dict, path: str | Path = RECORDS) -> None:
-    """Add ``record`` to the records at ``path``, replacing the one of the same class size and behaviour."""
+    """Add ``record`` to the records at ``path``, replacing the one of the same class size, behaviour and
+    spare kernels (``spares``, the server's kernels kept ready: 0, on demand)."""
     path = Path(path)
     key = _record_key(record)
     records = [r for r in load_records(path) if _record_key(r) != key] if path.is_file() else []
@@ -34,9 +36,10 @@ def save_record(record: dict, path: str | Path = RECORDS) -> None:
 
 
 def load_records(path: str | Path = RECORDS) -> list[dict]:
-    """The recorded runs at ``path``, smallest class first, steady before real (a record without a
-    ``behaviour``, from before the behaviours, is "steady")."""
-    records = [{"behaviour": "steady", **r} for r in json.loads(Path(path).read_text())]
+    """The recorded runs at ``path``, smallest class first, steady before real, the most spare kernels
+    first (a record without a ``behaviour``, from before the behaviours, is "steady"; one without
+    ``spares``, from before the pool was refilled, has ``spares`` None)."""
+    records = [{"behaviour": "steady", "spares": None, **r} for r in json.loads(Path(path).read_text())]
     return sorted(records, key=_record_key)
 
 

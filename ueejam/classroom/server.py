@@ -62,7 +62,8 @@ REFILL_AFTER_S = 2.0
 #: Niceness of a replacement kernel until a page takes it (:mod:`ueejam.classroom.voila_kernels`).
 REFILL_NICE = 10
 #: Kernels kept ready once the class has started: the pool is started for the class, then each
-#: kernel a page takes is replaced while fewer than this many are ready or starting.
+#: kernel a page takes is replaced while fewer than this many are ready or starting. With 0, the
+#: pool is not refilled: a page that finds it empty gets a kernel started for it (on demand).
 SPARES = 3
 #: Resident size of one explorer kernel, MB: the median kernel of the recorded classroom runs
 #: (``benchmarks/results/classroom-bench.json``: 205-208 MB), rounded up.
@@ -341,7 +342,7 @@ class ServerSettings:
     notebook : Path
         The notebook served (default :data:`NOTEBOOK`).
     spares : int
-        Kernels kept ready during the class (:data:`SPARES`; >= 1).
+        Kernels kept ready during the class (:data:`SPARES`; >= 0, 0: none, a kernel is started on demand).
     memory_limit_gb : float
         Memory the kernels may take, GB (default :data:`MEMORY_SHARE` of this machine's);
         with :data:`KERNEL_RSS_MB` it sets :attr:`max_kernels`.
@@ -363,7 +364,7 @@ class ServerSettings:
     disconnect_grace_s: float = DISCONNECT_GRACE_S
 
     def __post_init__(self):
-        for name, low in (("port", 1), ("kernels", 1), ("slots", 1), ("spares", 1)):
+        for name, low in (("port", 1), ("kernels", 1), ("slots", 1), ("spares", 0)):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int) or value < low:
                 raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
@@ -505,8 +506,9 @@ def serve(settings: ServerSettings) -> int:
 
 
 # --------------------------------------------------------------------------- command line
-def add_commands(sub, positive_int: Callable[[str], int]) -> None:
-    """Add ``classroom`` to the CLI's subparsers."""
+def add_commands(sub, int_at_least: Callable[[int], Callable[[str], int]]) -> None:
+    """Add ``classroom`` to the CLI's subparsers; ``int_at_least(low)`` is the CLI's argparse integer type."""
+    positive_int, non_negative_int = int_at_least(1), int_at_least(0)
     p = sub.add_parser("classroom", help="serve the explorer to a class (Voila, pre-started kernels, one shared cache)")
     p.add_argument("--port", type=positive_int, default=8866, help="TCP port (default 8866)")
     p.add_argument("--host", default="127.0.0.1", help="address to listen on (default 127.0.0.1: this machine only)")
@@ -523,10 +525,10 @@ def add_commands(sub, positive_int: Callable[[str], int]) -> None:
     )
     p.add_argument(
         "--spares",
-        type=positive_int,
+        type=non_negative_int,
         default=SPARES,
         help=f"kernels kept ready once the class has started, for reloads, second tabs and late arrivals "
-        f"(default {SPARES})",
+        f"(default {SPARES}; 0: none, each page past the pool starts a kernel of its own)",
     )
     p.add_argument(
         "--memory-limit-gb",

@@ -9,7 +9,9 @@
   (the class and a few spares) before the class. From then on it keeps
   ``spare_kernels`` ready: each kernel a page takes is replaced ``fill_delay`` s later by
   a kernel started at niceness ``refill_nice``, so that the refill's start and its
-  notebook run yield the cores to the pages being served; a refill kernel is given back
+  notebook run yield the cores to the pages being served (the niceness of the kernel's
+  scheduler group too, :func:`renice`: each kernel runs in a session of its own, where its
+  own niceness alone counts for nothing against the others); a refill kernel is given back
   the normal priority when a page takes it (or when a page has to wait for it). Reloads,
   second tabs and late arrivals all take kernels; before, the pool was never refilled
   (its replacements waited four hours) and every page load after the spares waited for
@@ -44,6 +46,7 @@ import asyncio
 import os
 import weakref
 from datetime import timedelta
+from pathlib import Path
 
 from jupyter_server._tz import utcnow
 from jupyter_server.services.kernels.kernelmanager import AsyncMappingKernelManager
@@ -54,6 +57,29 @@ from traitlets import Float, Int
 PAGE_CONNECT_S = 300.0
 #: The words that begin what a page and the log say when no kernel can be started.
 CLASS_FULL = "the class is full"
+
+
+def autogroup(pid: int) -> str | None:
+    """The scheduler autogroup of a process (Linux with ``sched_autogroup``), or None."""
+    try:
+        return Path(f"/proc/{pid}/autogroup").read_text().split()[0]
+    except (OSError, IndexError):
+        return None
+
+
+def renice(pid: int, niceness: int) -> None:
+    """Give a process, and its scheduler autogroup when it has one of its own, the niceness ``niceness``.
+
+    Where Linux groups tasks by session (``sched_autogroup``), a process's niceness counts only
+    within its autogroup. jupyter_client starts every kernel in a session of its own, so a
+    kernel's niceness alone changed nothing against the server and the other kernels: its
+    group's niceness does. Raises OSError when the system refuses (raising a priority may need
+    CAP_SYS_NICE).
+    """
+    os.setpriority(os.PRIO_PROCESS, pid, niceness)
+    group = autogroup(pid)
+    if group is not None and group != autogroup(os.getpid()):
+        Path(f"/proc/{pid}/autogroup").write_text(str(niceness))
 
 
 class ClassFull(HTTPError):
@@ -152,7 +178,7 @@ class ClassKernelManager(AsyncMappingKernelManager):
         if pid is None:
             return
         try:
-            os.setpriority(os.PRIO_PROCESS, pid, self.refill_nice)
+            renice(pid, self.refill_nice)
             self._niced[kernel_id] = pid
         except OSError as exc:
             self.log.warning("Could not lower the priority of refill kernel %s: %s", kernel_id, exc)
@@ -162,7 +188,7 @@ class ClassKernelManager(AsyncMappingKernelManager):
         if pid is None:
             return
         try:
-            os.setpriority(os.PRIO_PROCESS, pid, 0)
+            renice(pid, 0)
         except OSError as exc:  # raising a priority needs CAP_SYS_NICE: the kernel stays niced
             if not self._renice_refused:
                 self._renice_refused = True
