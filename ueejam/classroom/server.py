@@ -87,15 +87,18 @@ _THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "R
 
 
 def _explorer_version() -> str:
-    """A hash of the explorer's source: its records are what the class's results hold."""
-    return hashlib.sha256((Path(__file__).parent / "explorer.py").read_bytes()).hexdigest()[:16]
+    """A hash of the source of the explorer's state and planner: their records are what the class's results hold."""
+    h = hashlib.sha256()
+    for name in ("explorer.py", "planner.py"):
+        h.update((Path(__file__).parent / name).read_bytes())
+    return h.hexdigest()[:16]
 
 
 def _drawing_version() -> str:
-    """A hash of what draws the explorer's figure: its source, the plotting module's, and matplotlib's version."""
+    """A hash of what draws the explorer's figure: its renderer, the plotting module, and matplotlib's version."""
     h = hashlib.sha256(f"matplotlib=={metadata.version('matplotlib')}".encode())
     here = Path(__file__).resolve().parent
-    for path in (here / "explorer.py", here.parent / "plotting.py"):
+    for path in (here / "render.py", here.parent / "plotting.py"):
         h.update(path.read_bytes())
     return h.hexdigest()[:16]
 
@@ -105,7 +108,7 @@ class ClassResults:
 
     A key is the SHA-256 of the validated scenario (every field), the algorithms shown,
     how it was started ("cold" or "warm"), :func:`ueejam.cache.code_version` and the
-    explorer's source. The
+    source of the explorer and its planner. The
     value is the explorer's records (one per algorithm shown), written once, atomically.
     Each request appends "hit" or "miss" to ``lookups.log`` (the class's hit rate; a
     request found after waiting for a slot is a hit, a superseded one is not counted).

@@ -9,7 +9,8 @@ served by Voila or shown in JupyterLab. It re-solves in a
 the library's message instead.
 
 This is the only module that needs ipywidgets (``pip install ueejam[explorer]``). The
-names of :mod:`ueejam.classroom.explorer` and :mod:`ueejam.classroom.worker` are importable from here too.
+names of :mod:`ueejam.classroom.explorer` (with those of :mod:`ueejam.classroom.planner` and
+:mod:`ueejam.classroom.render` it shows) and :mod:`ueejam.classroom.worker` are importable from here too.
 """
 
 from __future__ import annotations
@@ -27,7 +28,9 @@ from ..aircraft import AIRCRAFT_LABELS, AIRCRAFT_NAMES
 from ..algorithms import ALGORITHMS, LABELS
 from ..plotting import PROJECTOR_PX
 from ..scenario import Scenario
-from .explorer import COLUMNS, DT_CHOICES, EE_LABEL, LIVE_DT, TABLE1_LABEL, Explorer, SolvePlan, SolveRecord, plan_solve
+from .explorer import DT_CHOICES, LIVE_DT, Explorer
+from .planner import SolvePlan, SolveRecord, plan_solve
+from .render import COLUMNS, EE_LABEL, TABLE1_LABEL
 from .worker import LatestWorker, Superseded
 
 __all__ = [
