@@ -139,6 +139,21 @@ def test_hiding_a_benchmark_drops_the_guarantee_and_showing_it_restores_it(ex):
     assert ee["max-ee"] >= max(ee["max-throughput"], ee["max-ee-no-jamming"]) * (1 - 1e-9)
 
 
+def test_each_record_keeps_the_values_its_plan_solved_with(ex):
+    before = ex.results
+    ex.move_jammer(0, x=50.0)
+    assert ex.update(), ex.error
+    plan = ex.records["max-ee"].plan
+    assert plan.how == "warm" and plan.kwargs()["start"] is before["max-ee"]  # the previous Solution itself
+    assert all(a is ex.results[b] for a, b in zip(plan.benchmarks, ueejam.BENCHMARKS, strict=True))
+    assert ex.records["max-ee-no-jamming"].plan.previous is before["max-ee-no-jamming"]
+    ex.set(T=T + 10)
+    assert ex.update(), ex.error
+    start = ex.records["max-throughput"].plan.start
+    assert isinstance(start, ueejam.Trajectory) and start.q.shape == (ex.shown_scenario.N, 2)
+    assert ueejam.evaluate(ex.shown_scenario, start.q, start.v, start.a).max_residual < 1e-6  # feasible there
+
+
 @pytest.mark.parametrize("T_bad, message", [(8.0, "T is too short"), (7.0, "T must be a whole number")])
 def test_refused_scenario_keeps_the_last_result(ex, T_bad, message):
     results, rows = ex.results, ex.metrics()
