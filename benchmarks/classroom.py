@@ -55,7 +55,6 @@ import psutil
 
 from ueejam.classroom.records import BEHAVIOURS, SPARE_KERNELS
 from ueejam.classroom.server import SPARES, ClassResults, ServerSettings, start_server, stop_server
-from ueejam.classroom.voila_kernels import autogroup
 
 from .host import GAUGE_LOOP, host_loop_s, steal_share
 
@@ -520,6 +519,14 @@ async def _student(
         await context.close()  # the tab closes: its websocket too, and the server frees the kernel
 
 
+def _autogroup(pid: int) -> str | None:
+    """The scheduler's autogroup of a process (Linux with ``sched_autogroup``), or None."""
+    try:
+        return Path(f"/proc/{pid}/autogroup").read_text().split()[0]
+    except (OSError, IndexError):
+        return None
+
+
 def lower_priority(server_pid: int, niceness: int = GENERATOR_NICE) -> int:
     """Renice the load generator: this process's children outside the server's tree; returns how many.
 
@@ -531,7 +538,7 @@ def lower_priority(server_pid: int, niceness: int = GENERATOR_NICE) -> int:
     generator process outside the server's is given the niceness too.
     """
     server = {p.pid for p in _tree(psutil.Process(server_pid))}
-    lowered = {autogroup(server_pid)}  # the server's group is never lowered; None: no autogroups
+    lowered = {_autogroup(server_pid)}  # the server's group is never lowered; None: no autogroups
     count = 0
     for p in psutil.Process().children(recursive=True):
         if p.pid in server:
@@ -541,7 +548,7 @@ def lower_priority(server_pid: int, niceness: int = GENERATOR_NICE) -> int:
             count += 1
         except (psutil.NoSuchProcess, psutil.AccessDenied):
             continue
-        group = autogroup(p.pid)
+        group = _autogroup(p.pid)
         if group not in lowered and group is not None:
             try:
                 Path(f"/proc/{p.pid}/autogroup").write_text(str(niceness))

@@ -724,38 +724,16 @@ def test_the_bench_counts_the_server_s_errors_not_its_warnings():
 
 
 @pytest.mark.skipif(not os.path.exists("/proc/self/autogroup"), reason="Linux without sched_autogroup")
-def test_a_refill_kernel_is_lowered_with_its_scheduler_group_and_raised_back():
-    """A kernel runs in a session (and so an autogroup) of its own, where its niceness alone does not
-    count against the server and the other kernels: renice lowers the group too."""
-    from ueejam.classroom.voila_kernels import autogroup, renice
-
-    kernel = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"], start_new_session=True)
-    try:
-        assert autogroup(kernel.pid) != autogroup(os.getpid())  # as jupyter_client starts a kernel
-        renice(kernel.pid, 10)
-        assert os.getpriority(os.PRIO_PROCESS, kernel.pid) == 10
-        assert open(f"/proc/{kernel.pid}/autogroup").read().split()[-1] == "10"
-        if os.geteuid() == 0:  # raising a priority back needs CAP_SYS_NICE
-            renice(kernel.pid, 0)
-            assert os.getpriority(os.PRIO_PROCESS, kernel.pid) == 0
-            assert open(f"/proc/{kernel.pid}/autogroup").read().split()[-1] == "0"
-    finally:
-        kernel.kill()
-        kernel.wait()
-
-
-@pytest.mark.skipif(not os.path.exists("/proc/self/autogroup"), reason="Linux without sched_autogroup")
 def test_the_generator_s_own_sessions_are_lowered_and_the_server_s_is_not():
     """A browser in a session of its own has an autogroup of its own, where a process's niceness
     does not count against the server: lower_priority lowers that group, not the server's."""
-    from benchmarks.classroom import GENERATOR_NICE, lower_priority
-    from ueejam.classroom.voila_kernels import autogroup
+    from benchmarks.classroom import GENERATOR_NICE, _autogroup, lower_priority
 
     sleep = [sys.executable, "-c", "import time; time.sleep(60)"]
     server = subprocess.Popen(sleep)
     browser = subprocess.Popen(sleep, start_new_session=True)  # as Playwright starts Chromium
     try:
-        assert autogroup(browser.pid) != autogroup(server.pid) == autogroup(os.getpid())
+        assert _autogroup(browser.pid) != _autogroup(server.pid) == _autogroup(os.getpid())
         before = open(f"/proc/{server.pid}/autogroup").read()
         lower_priority(server.pid)
         assert open(f"/proc/{browser.pid}/autogroup").read().split()[-1] == str(GENERATOR_NICE)

@@ -56,11 +56,8 @@ CULL_IDLE_S = 120
 #: page to reconnect, before it is shut down. Voila's own "shut down on unload" request is refused
 #: by this Voila and jupyter_server (403, "'_xsrf' argument missing from POST").
 DISCONNECT_GRACE_S = 10.0
-#: Seconds after a page takes a pool kernel before Voila starts its replacement (at niceness
-#: :data:`REFILL_NICE`, so the replacement yields the cores to the pages being served).
+#: Seconds after a page takes a pool kernel before Voila starts its replacement.
 REFILL_AFTER_S = 2.0
-#: Niceness of a replacement kernel until a page takes it (:mod:`ueejam.classroom.voila_kernels`).
-REFILL_NICE = 10
 #: Kernels kept ready once the class has started: the pool is started for the class, then each
 #: kernel a page takes is replaced while fewer than this many are ready or starting. With 0, the
 #: pool is not refilled: a page that finds it empty gets a kernel started for it (on demand).
@@ -425,7 +422,6 @@ class ServerSettings:
             f"--ClassKernelManager.max_kernels={self.max_kernels}",
             f"--ClassKernelManager.memory_limit_gb={self.memory_limit_gb:g}",
             f"--ClassKernelManager.spare_kernels={self.spares}",
-            f"--ClassKernelManager.refill_nice={REFILL_NICE}",
             f"--ClassKernelManager.disconnect_grace={self.disconnect_grace_s:g}",
             f"--VoilaConfiguration.template={TEMPLATE}",
             # the page's "shut my kernel down" beacon on unload (a closed or reloaded tab) carries no XSRF

@@ -5,17 +5,13 @@
 (``VoilaKernelManager``) on top of it. Only Voila's server process imports this module
 (it needs jupyter_server). What it adds to Voila (0.5) and jupyter_server:
 
-- **The pool is refilled as it is used, at a lower priority.** Voila starts the pool
-  (the class and a few spares) before the class. From then on it keeps
-  ``spare_kernels`` ready: each kernel a page takes is replaced ``fill_delay`` s later by
-  a kernel started at niceness ``refill_nice``, so that the refill's start and its
-  notebook run yield the cores to the pages being served (the niceness of the kernel's
-  scheduler group too, :func:`renice`: each kernel runs in a session of its own, where its
-  own niceness alone counts for nothing against the others); a refill kernel is given back
-  the normal priority when a page takes it (or when a page has to wait for it). Reloads,
-  second tabs and late arrivals all take kernels; before, the pool was never refilled
-  (its replacements waited four hours) and every page load after the spares waited for
-  ever.
+- **The pool is refilled as it is used.** Voila starts the pool (the class and a few
+  spares) before the class. From then on it keeps ``spare_kernels`` ready: each kernel a
+  page takes is replaced ``fill_delay`` s later, at the normal priority (a refill at a
+  lower one, for the kernel and its scheduler group, starved while the class kept the
+  cores busy, and the pages that needed it waited longer). Reloads, second tabs and late
+  arrivals all take kernels; before, the pool was never refilled (its replacements
+  waited four hours) and every page load after the spares waited for ever.
 - **A memory limit.** At most ``max_kernels`` kernels run (set by
   :class:`ueejam.classroom.ServerSettings` from the machine's memory and the measured
   size of a kernel). A page load that finds no kernel ready and no room for one gets
@@ -43,10 +39,8 @@ class Voila derives from this one, so this manager wraps them on its instance
 from __future__ import annotations
 
 import asyncio
-import os
 import weakref
 from datetime import timedelta
-from pathlib import Path
 
 from jupyter_server._tz import utcnow
 from jupyter_server.services.kernels.kernelmanager import AsyncMappingKernelManager
@@ -57,29 +51,6 @@ from traitlets import Float, Int
 PAGE_CONNECT_S = 300.0
 #: The words that begin what a page and the log say when no kernel can be started.
 CLASS_FULL = "the class is full"
-
-
-def autogroup(pid: int) -> str | None:
-    """The scheduler autogroup of a process (Linux with ``sched_autogroup``), or None."""
-    try:
-        return Path(f"/proc/{pid}/autogroup").read_text().split()[0]
-    except (OSError, IndexError):
-        return None
-
-
-def renice(pid: int, niceness: int) -> None:
-    """Give a process, and its scheduler autogroup when it has one of its own, the niceness ``niceness``.
-
-    Where Linux groups tasks by session (``sched_autogroup``), a process's niceness counts only
-    within its autogroup. jupyter_client starts every kernel in a session of its own, so a
-    kernel's niceness alone changed nothing against the server and the other kernels: its
-    group's niceness does. Raises OSError when the system refuses (raising a priority may need
-    CAP_SYS_NICE).
-    """
-    os.setpriority(os.PRIO_PROCESS, pid, niceness)
-    group = autogroup(pid)
-    if group is not None and group != autogroup(os.getpid()):
-        Path(f"/proc/{pid}/autogroup").write_text(str(niceness))
 
 
 class ClassFull(HTTPError):
@@ -103,7 +74,6 @@ class ClassKernelManager(AsyncMappingKernelManager):
     spare_kernels = Int(
         -1, config=True, help="Kernels kept ready once the pool has started (-1: the pool's size, Voila's rule)."
     )
-    refill_nice = Int(10, config=True, help="Niceness of a refill kernel until a page takes it (0: none).")
     disconnect_grace = Float(
         10.0,
         config=True,
@@ -118,11 +88,7 @@ class ClassKernelManager(AsyncMappingKernelManager):
         self._connected_once: set[str] = set()  # kernels a page has connected to
         self._disconnected_at: dict = {}  # kernel id -> when its last connection closed
         self._starting = 0  # kernels being started now (not in _kernels yet)
-        self._pool_starts = 0  # pool kernels started so far
         self._initial_pool: int | None = None  # the pool's size before the class (the first fill)
-        self._niced: dict[str, int] = {}  # refill kernel id -> its process id, while it runs niced
-        self._unniced_starts = 0  # refills to start at full priority (a page is waiting for them)
-        self._renice_refused = False
         self._watched: weakref.WeakSet = weakref.WeakSet()  # pool tasks whose failure is logged
         if hasattr(type(self), "get_rendered_notebook"):  # Voila's pooling manager, built on this class
             self._wrap_voila_pool()
@@ -146,53 +112,16 @@ class ClassKernelManager(AsyncMappingKernelManager):
         )
 
     async def start_kernel(self, *args, **kwargs):
-        """jupyter_server's start, within ``max_kernels``; a pool refill is niced (see the module)."""
+        """jupyter_server's start, within ``max_kernels`` (see the module)."""
         if self.is_full():
             message = self.full_message()
             self.log.warning(message)
             raise ClassFull(message)
-        pool = (kwargs.get("env") or {}).get("VOILA_PREHEAT") == "True"
         self._starting += 1
         try:
-            kernel_id = await super().start_kernel(*args, **kwargs)
+            return await super().start_kernel(*args, **kwargs)
         finally:
             self._starting -= 1
-        if pool:
-            self._pool_starts += 1
-            refill = self._initial_pool is not None and self._pool_starts > self._initial_pool
-            if refill and self.refill_nice > 0:
-                if self._unniced_starts > 0:
-                    self._unniced_starts -= 1
-                else:
-                    self._nice(kernel_id)
-        return kernel_id
-
-    def _kernel_pid(self, kernel_id: str) -> int | None:
-        try:
-            return self.get_kernel(kernel_id).provisioner.process.pid
-        except (KeyError, AttributeError):
-            return None
-
-    def _nice(self, kernel_id: str) -> None:
-        pid = self._kernel_pid(kernel_id)
-        if pid is None:
-            return
-        try:
-            renice(pid, self.refill_nice)
-            self._niced[kernel_id] = pid
-        except OSError as exc:
-            self.log.warning("Could not lower the priority of refill kernel %s: %s", kernel_id, exc)
-
-    def _unnice(self, kernel_id: str) -> None:
-        pid = self._niced.pop(kernel_id, None)
-        if pid is None:
-            return
-        try:
-            renice(pid, 0)
-        except OSError as exc:  # raising a priority needs CAP_SYS_NICE: the kernel stays niced
-            if not self._renice_refused:
-                self._renice_refused = True
-                self.log.warning("A refill kernel keeps its lower priority when handed out (%s)", exc)
 
     # ------------------------------------------------------------------ Voila's pool, wrapped
     def _wrap_voila_pool(self) -> None:
@@ -226,11 +155,7 @@ class ClassKernelManager(AsyncMappingKernelManager):
                 if not pool:
                     voila_fill(delay=0, notebook_name=notebook_name)
                     self._watch_pools()
-                self._unniced_starts = len(pool)  # a student waits: what starts now, starts at full priority
-                for kernel_id in list(self._niced):
-                    self._unnice(kernel_id)
             out = await voila_get(notebook_name, *args, **kwargs)
-            self._unnice(out[2])
             # safe from the culler until its page connects: a refill handed out between two cull passes
             # was never seen in the pool by note_handed_out, and was culled under a page still loading
             self._awaiting_page.setdefault(out[2], utcnow())
@@ -346,4 +271,3 @@ class ClassKernelManager(AsyncMappingKernelManager):
     def _forget(self, kernel_id: str) -> None:
         self._connected_once.discard(kernel_id)
         self._disconnected_at.pop(kernel_id, None)
-        self._niced.pop(kernel_id, None)
