@@ -278,9 +278,20 @@ def test_a_notebook_that_raises_fails_with_the_cells_error(tmp_path):
         run_notebook(broken, tmp_path / "run")
 
 
-def test_explorer_notebook_runs(executed):
+def test_explorer_notebook_runs_and_compares_the_refilled_pool_with_kernels_on_demand(executed):
+    from ueejam.classroom.records import load_records
+
     nb, _ = executed("explorer")
     assert images(nb), "the explorer notebook shows the default result as a figure in the static book"
+    g = glued(nb)
+    real = {r["spares"]: r for r in load_records() if r["behaviour"] == "real" and r["spares"] is not None}
+    refill, on_demand = real[max(real)], real[0]
+    assert g["real_spares"] == refill["spares"] > 0
+    assert g["real_first"] == refill["first_page"]["p95"] and g["real_od_first"] == on_demand["first_page"]["p95"]
+    assert g["real_errors"] == refill["errors"] and g["real_od_errors"] == on_demand["errors"]
+    assert g["real_loads"] == refill["students"] + refill["reloads"] + refill["tabs"]
+    sooner = (refill["errors"], refill["first_page"]["p95"]) < (on_demand["errors"], on_demand["first_page"]["p95"])
+    assert g["real_sooner"] == ("the refilled pool" if sooner else "the kernels started on demand")
 
 
 def test_robust_chapter_and_the_claims_of_issue_11(executed):
