@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import re
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -60,11 +63,27 @@ def test_throughput_subproblem_has_no_denominator(small):
     assert sol.objective == pytest.approx(sol.numerator)
 
 
-def test_constraints_are_labelled_with_the_paper_equations(small):
+def _printed_constraint_list() -> set[str]:
+    """The constraint list of (24)-(25) as the book's notation page quotes the letter, ranges expanded."""
+    text = " ".join((Path(__file__).resolve().parents[1] / "book" / "notation.md").read_text().split())
+    quoted = re.search(r'The constraint list printed under \(24\) and \(25\) is "([^"]+)"', text).group(1)
+    labels = set()
+    for item in quoted.split(", "):
+        first, _, last = item.partition("-")
+        if last:  # a range of plain numbers, e.g. (17)-(19)
+            labels |= {f"({k})" for k in range(int(first.strip("()")), int(last.strip("()")) + 1)}
+        else:
+            labels.add(item)
+    return labels
+
+
+def test_constraints_are_labelled_with_the_printed_list_of_25(small):
     t = ueejam.straight_line(small)
     sp = build(small, ExpansionPoint.at(small, t.q, t.v), "ee")
-    for label in ("(1)", "(2)", "(3)", "(4)", "(5)", "(6)", "(11b)", "(13)", "(18)", "(17)", "(19)", "(21)", "(23)"):
-        assert label in sp.constraints
+    printed = _printed_constraint_list()  # the book's quote of the letter, not our code
+    assert printed <= set(sp.constraints)
+    ours = set(sp.constraints) - printed  # our own cones (the energy term's "E~"): no equation number of their own
+    assert not [k for k in ours if re.fullmatch(r"\(\d+[a-z]?\)", k)], ours
 
 
 def test_a_status_that_is_not_optimal_is_an_error(small):
