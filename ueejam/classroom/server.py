@@ -62,8 +62,8 @@ REFILL_AFTER_S = 2.0
 #: kernel a page takes is replaced while fewer than this many are ready or starting. With 0, the
 #: pool is not refilled: a page that finds it empty gets a kernel started for it (on demand).
 SPARES = 3
-#: Resident size of one explorer kernel, MB: the median kernel of the recorded classroom runs
-#: (``benchmarks/results/classroom-bench.json``: 205-208 MB), rounded up.
+#: Resident size of one explorer kernel, MB: the largest median kernel of the recorded classroom
+#: runs (``benchmarks/results/classroom-bench.json``), rounded up.
 KERNEL_RSS_MB = 210.0
 #: The share of this machine's memory the class's kernels may take by default (the rest: the
 #: system, Voila, and any browsers on the same machine).
