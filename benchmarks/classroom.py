@@ -119,6 +119,8 @@ CULL_S = 20.0
 FIRST_TIMEOUT_S, UPDATE_TIMEOUT_S = 180.0, 120.0
 #: Lines of the server's log that mean a page was served wrong or a kernel failed; each counts as an error.
 SERVER_LOG_ERRORS = ("Timeout waiting for IOPub output", "ERROR |", "Traceback (most recent call last)")
+#: What Voila logs when it is told to stop (SIGTERM or SIGINT): the end of the class in its log.
+SERVER_STOPPING = "] Handle signal "
 _STATE = ".ueejam-status .ueejam-state"
 _STATE_JS = """([gen, notSrc]) => {
     const el = document.querySelector('.ueejam-status .ueejam-state');
@@ -624,8 +626,14 @@ async def _run_students(
 
 
 def server_log_errors(log: str) -> list[str]:
-    """The lines of a server's log that report an error (:data:`SERVER_LOG_ERRORS`)."""
-    return [line.strip() for line in log.splitlines() if any(mark in line for mark in SERVER_LOG_ERRORS)]
+    """The lines of a server's log that report an error (:data:`SERVER_LOG_ERRORS`) while it served.
+
+    What follows :data:`SERVER_STOPPING` is the server's stop, not the class's: jupyter_client
+    interrupts each kernel before it shuts it down, and a refill still importing its modules
+    prints a KeyboardInterrupt's traceback.
+    """
+    served = log.split(SERVER_STOPPING, 1)[0]
+    return [line.strip() for line in served.splitlines() if any(mark in line for mark in SERVER_LOG_ERRORS)]
 
 
 def _stats(values: list[float]) -> dict:

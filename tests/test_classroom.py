@@ -714,6 +714,9 @@ def test_the_bench_counts_the_server_s_errors_not_its_warnings():
             "[Voila] ERROR | Uncaught exception GET /api/kernels/x",
             "Traceback (most recent call last):",
             "[Voila] Using pre-heated kernel: 1234 for explorer-app.ipynb",
+            "[Voila] Handle signal 15.",  # the server stops: a kernel interrupted while it starts is not an error
+            "Traceback (most recent call last):",
+            "KeyboardInterrupt",
         ]
     )
     assert server_log_errors(log) == [

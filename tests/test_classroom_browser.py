@@ -86,10 +86,16 @@ def test_a_class_of_2_kernels_shows_the_app_on_5_reloads_in_a_row_from_this_mach
     with server as (url, st, log_path, proc), chromium_page(timeout_ms=APP_TIMEOUT_MS) as page:
         page.goto(url)
         for load in range(6):  # the first load and 5 reloads
+            t0 = time.monotonic()
             if load:
                 page.reload()
-            page.wait_for_function(_READY_JS, timeout=APP_TIMEOUT_MS)
+            try:
+                page.wait_for_function(_READY_JS, timeout=APP_TIMEOUT_MS)
+            except Exception as error:
+                tail = log_path.read_text()[-6000:]
+                raise AssertionError(f"load {load}: no app after {time.monotonic() - t0:.1f} s\n{tail}") from error
             assert page.locator(".ueejam-T").count() == 1, f"load {load}: no app"
+            print(f"load {load}: the app and its figure in {time.monotonic() - t0:.1f} s")
         assert page.blocked_requests == []  # nothing asked of another host (FontAwesome's CDN before)
         assert page.console_errors == []  # and no console error (the unload beacon's 403 before)
         page.close(run_before_unload=True)  # the tab closes: its kernel is shut down
