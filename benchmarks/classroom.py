@@ -691,6 +691,7 @@ def bench_classroom(
     dict
         ``first`` and ``update`` (dicts with n, median, p95, worst, in s; ``first`` over every page
         load: first loads, reloads and second tabs), ``first_page`` (the same by the page's clock),
+        ``first_reload`` and ``first_arrival`` (``first`` of the reloads, and of the other loads),
         ``reloads`` and ``tabs`` (how many of those loads were reloads and second tabs),
         ``console_errors`` (the pages' console errors), ``behaviour``, ``html_page`` and
         ``connected_page`` (of the first loads, by the page's clock, when its HTML had arrived and
@@ -793,6 +794,11 @@ def bench_classroom(
     first = _stats([t for s in roster for t in s.loads_s])  # every page load, reloads and second tabs too
     first_page = _stats([t for s in roster for t in s.loads_page_s])
     kinds = [k for s in roster for k in s.loads_kind]
+    # by kind of load: a reload gets its own kernel back, a first load or a second tab takes one from the pool
+    first_reload, first_arrival = (
+        _stats([t for s in roster for t, k in zip(s.loads_s, s.loads_kind, strict=True) if (k == "reload") == want])
+        for want in (True, False)
+    )
     console_errors = sum(s.console_errors for s in roster)
     html_page = _stats([s.html_page_s for s in roster if s.html_page_s is not None])
     connected_page = _stats([s.connected_page_s for s in roster if s.connected_page_s is not None])
@@ -817,6 +823,8 @@ def bench_classroom(
         spares=settings.spares,
         first=first,
         first_page=first_page,
+        first_reload=first_reload,
+        first_arrival=first_arrival,
         html_page=html_page,
         connected_page=connected_page,
         start_lag=start_lag,
@@ -852,6 +860,8 @@ def bench_classroom(
     for name, st in (
         ("time to first figure", first),
         ("  by the page's clock", first_page),
+        ("  first loads, second tabs", first_arrival),
+        ("  reloads (own kernel back)", first_reload),
         ("    its HTML had arrived", html_page),
         ("    its kernel connected", connected_page),
         ("  the bench: to start it", start_lag),
@@ -903,6 +913,8 @@ _RECORDED = (
     "console_errors",
     "first",
     "first_page",
+    "first_reload",
+    "first_arrival",
     "html_page",
     "connected_page",
     "start_lag",

@@ -519,6 +519,46 @@ def test_a_kernel_whose_page_left_is_shut_down_after_the_grace_unless_the_page_r
     assert asyncio.run(km.cull_kernel_if_idle("a")) is None and "a" not in km._disconnected_at
 
 
+def test_a_reloaded_page_gets_its_kernel_back_and_a_second_tab_does_not():
+    """A page keeps its kernel's id in its address; the kernel goes back only to a page that asks for it
+    after the first page left, within the grace, and only once; the page's shutdown request waits."""
+    pytest.importorskip("jupyter_server")
+    import asyncio
+
+    from ueejam.classroom.server import JUPYTER_DATA, TEMPLATE
+    from ueejam.classroom.voila_kernels import KERNEL_PARAMETER, ClassKernelManager, requested_kernel
+
+    assert requested_kernel(f"http://127.0.0.1:8866/?{KERNEL_PARAMETER}=abc-1") == "abc-1"
+    assert requested_kernel("http://127.0.0.1:8866/") is None
+    assert requested_kernel(f"http://h/?{KERNEL_PARAMETER}=a&{KERNEL_PARAMETER}=b") is None  # which one? neither
+    template = (JUPYTER_DATA / "voila" / "templates" / TEMPLATE / "index.html.j2").read_text()
+    assert f'searchParams.set("{KERNEL_PARAMETER}", kernelId)' in template  # the page writes the same name
+
+    km = ClassKernelManager(disconnect_grace=10.0)
+    km._kernels = {"a": object()}
+    km._kernel_connections = {"a": 0}
+    km._pages["a"] = "<html>a's page</html>"
+    assert not km.can_hand_back("a")  # no page has connected yet
+    km.notify_connect("a")
+    assert not km.can_hand_back("a")  # its page is still there: a second tab gets another kernel
+    assert asyncio.run(km.shutdown_kernel("a")) is None and "a" in km._kernels  # the page's request waits
+    km.notify_disconnect("a")  # the page left (a reload, or a closed tab)
+    assert km.can_hand_back("a")
+
+    async def hand_back():
+        task, cached, kernel_id = km._hand_back("a")
+        rendered, rest = await task
+        return rendered, [snippet async for snippet in rest], cached, kernel_id
+
+    assert asyncio.run(hand_back()) == (["<html>a's page</html>"], [], [], "a")  # the kept page, as Voila's
+    assert not km.can_hand_back("a") and not km.page_left("a")  # taken: not twice, and not culled meanwhile,
+    assert km.awaits_its_page("a")  # even when its kernel has been idle for long, until the new page connects
+    km.notify_connect("a")
+    km.notify_disconnect("a")
+    km._disconnected_at["a"] -= timedelta(seconds=11)
+    assert km.page_left("a") and not km._page_may_return("a")  # gone past the grace: shut down for good
+
+
 def _ready(kernel_id: str) -> concurrent.futures.Future:
     item = concurrent.futures.Future()
     item.set_result({"kernel_id": kernel_id})
@@ -545,9 +585,9 @@ def test_a_kernel_handed_to_a_page_is_not_culled_before_the_page_connects():
     assert km.awaits_its_page("a") and not km.awaits_its_page("b")
     assert km.note_handed_out() == set()  # noted once
 
-    km._kernel_connections["a"] = 1  # the page connected: the culler's own rules from now on
+    km.notify_connect("a")  # the page connected: the culler's own rules from now on
     assert not km.awaits_its_page("a")
-    km._kernel_connections["a"] = 0
+    km.notify_disconnect("a")
     assert not km.awaits_its_page("a")
 
     km._pools["explorer-app.ipynb"].pop(0)  # a page takes kernel b and never connects

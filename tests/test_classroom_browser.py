@@ -18,9 +18,17 @@ from contextlib import contextmanager
 import pytest
 from browser_support import chromium_page, free_port, require_chromium
 
-from benchmarks.classroom import _wait_kernels, bench_classroom, record_of, server_log_errors, wait_until_warm
+from benchmarks.classroom import (
+    _STATE,
+    _STATE_JS,
+    _wait_kernels,
+    bench_classroom,
+    record_of,
+    server_log_errors,
+    wait_until_warm,
+)
 from ueejam.classroom.server import ClassResults, ServerSettings, start_server, stop_server
-from ueejam.classroom.voila_kernels import CLASS_FULL
+from ueejam.classroom.voila_kernels import CLASS_FULL, KERNEL_PARAMETER
 
 pytestmark = pytest.mark.browser
 
@@ -79,29 +87,63 @@ def class_server(tmp_path, **settings):
         stop_server(proc)
 
 
-def test_a_class_of_2_kernels_shows_the_app_on_5_reloads_in_a_row_from_this_machine_only(tmp_path):
-    """Each page load takes a kernel: the third load found none before the pool was refilled (it hung)."""
+def _wait_ready(page, log_path, what: str, generation: int = 0) -> int:
+    """Wait for the app's figure (past ``generation``); returns the status line's generation. A page that
+    hangs fails with what it was, how long it waited, and the server log's tail."""
+    t0 = time.monotonic()
+    try:
+        page.wait_for_function(_STATE_JS, arg=[generation, None], timeout=APP_TIMEOUT_MS, polling=100)
+    except Exception as error:
+        tail = log_path.read_text()[-6000:]
+        raise AssertionError(f"{what}: no app after {time.monotonic() - t0:.1f} s\n{tail}") from error
+    assert page.locator(".ueejam-T").count() == 1, f"{what}: no app"
+    print(f"{what}: the app and its figure in {time.monotonic() - t0:.1f} s")
+    return int(page.get_attribute(_STATE, "data-generation"))
+
+
+def _kernel_of(page) -> str:
+    return page.evaluate("() => JSON.parse(document.getElementById('jupyter-config-data').textContent).kernelId")
+
+
+def _flight_time(page) -> float:
+    return float(page.locator(".ueejam-T .widget-readout").first.inner_text())
+
+
+def test_a_class_of_2_kernels_shows_the_app_on_reloads_and_new_arrivals_from_this_machine_only(tmp_path):
+    """A reload gets its own kernel back, with the student's setting; 5 new arrivals take the pool's
+    kernels (2, then the refills): before the refills, the third page load found none (it hung)."""
     require_chromium()
     server = class_server(tmp_path, kernels=2)
     with server as (url, st, log_path, proc), chromium_page(timeout_ms=APP_TIMEOUT_MS) as page:
         page.goto(url)
-        for load in range(6):  # the first load and 5 reloads
-            t0 = time.monotonic()
-            if load:
-                page.reload()
-            try:
-                page.wait_for_function(_READY_JS, timeout=APP_TIMEOUT_MS)
-            except Exception as error:
-                tail = log_path.read_text()[-6000:]
-                raise AssertionError(f"load {load}: no app after {time.monotonic() - t0:.1f} s\n{tail}") from error
-            assert page.locator(".ueejam-T").count() == 1, f"load {load}: no app"
-            print(f"load {load}: the app and its figure in {time.monotonic() - t0:.1f} s")
+        generation = _wait_ready(page, log_path, "the first load")
+        readout = page.locator(".ueejam-T .widget-readout").first
+        readout.click()
+        page.keyboard.press("Control+A")
+        page.keyboard.type("180")
+        page.keyboard.press("Enter")
+        readout.evaluate("el => el.blur()")
+        _wait_ready(page, log_path, "T = 180 s", generation)
+        kernel = _kernel_of(page)
+        assert f"{KERNEL_PARAMETER}={kernel}" in page.url  # the page keeps its kernel in its address
+        for reload in range(1, 4):
+            page.reload()
+            _wait_ready(page, log_path, f"reload {reload}")
+            assert _kernel_of(page) == kernel and _flight_time(page) == 180.0  # its own kernel, as it was left
+        kernels = {kernel}
+        for arrival in range(1, 6):  # a new student each time (the address without a kernel): the pool's
+            page.goto(url)
+            _wait_ready(page, log_path, f"new arrival {arrival}")
+            assert _kernel_of(page) not in kernels and _flight_time(page) == 200.0
+            kernels.add(_kernel_of(page))
         assert page.blocked_requests == []  # nothing asked of another host (FontAwesome's CDN before)
         assert page.console_errors == []  # and no console error (the unload beacon's 403 before)
-        page.close(run_before_unload=True)  # the tab closes: its kernel is shut down
+        page.close(run_before_unload=True)  # the tab closes: its kernel is shut down after the grace
         freed_within = st.disconnect_grace_s + 2 * st.cull_interval_s + 30
         assert _wait_kernels(proc.pid, st.spares, timeout=freed_within) <= st.spares  # only the pool's spares left
-    assert server_log_errors(log_path.read_text()) == []
+    log = log_path.read_text()
+    assert log.count("handed back to its reloaded page") == 3
+    assert server_log_errors(log) == []
 
 
 def test_a_full_class_says_so_at_once_and_a_closed_tab_frees_its_kernel(tmp_path):

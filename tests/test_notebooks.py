@@ -290,6 +290,7 @@ def test_explorer_notebook_runs_and_compares_the_refilled_pool_with_kernels_on_d
     assert g["real_first"] == refill["first_page"]["p95"] and g["real_od_first"] == on_demand["first_page"]["p95"]
     assert g["real_errors"] == refill["errors"] and g["real_od_errors"] == on_demand["errors"]
     assert g["real_loads"] == refill["students"] + refill["reloads"] + refill["tabs"]
+    assert (g["real_reload"], g["real_arrival"]) == (refill["first_reload"]["p95"], refill["first_arrival"]["p95"])
     sooner = (refill["errors"], refill["first_page"]["p95"]) < (on_demand["errors"], on_demand["first_page"]["p95"])
     assert g["real_sooner"] == ("the refilled pool" if sooner else "the kernels started on demand")
 

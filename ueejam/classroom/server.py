@@ -53,8 +53,8 @@ LOOPBACK = ("127.0.0.1", "localhost", "::1")
 #: sooner (:data:`DISCONNECT_GRACE_S`).
 CULL_IDLE_S = 120
 #: Seconds a kernel whose page connected and then left (a closed or reloaded tab) is kept for the
-#: page to reconnect, before it is shut down. Voila's own "shut down on unload" request is refused
-#: by this Voila and jupyter_server (403, "'_xsrf' argument missing from POST").
+#: page to reconnect or a reload to take it back, before it is shut down; the page's own "shut
+#: my kernel down" request on unload waits as long (:mod:`ueejam.classroom.voila_kernels`).
 DISCONNECT_GRACE_S = 10.0
 #: Seconds after a page takes a pool kernel before Voila starts its replacement.
 REFILL_AFTER_S = 2.0

@@ -18,11 +18,17 @@
   Voila's error page at once, "503: the class is full: ...", and the server's log a
   warning with the same words; a refill that finds no room is not started (it is tried
   again at each cull pass).
-- **The kernel of a closed or reloaded tab is freed promptly.** A kernel whose page had
-  connected and whose last websocket closed is shut down ``disconnect_grace`` s later
-  unless a page reconnects (jupyter_server's own culler would wait ``cull_idle_timeout``;
-  Voila's "shut down on unload" request is refused by this Voila and jupyter_server: 403,
-  "'_xsrf' argument missing from POST").
+- **A reloaded tab gets its own kernel back.** The page keeps its kernel's id in its
+  address (``?ueejam-kernel=<id>``, set by the class's template), so a reload asks for it:
+  a kernel whose page left, within ``disconnect_grace`` s, is handed back with the page it
+  was rendered into (the widgets then show the state the student left). A reload costs no
+  kernel start and no refill, and the student keeps their settings. A second tab (its
+  first page still connected) and a kernel already gone get a kernel from the pool.
+- **The kernel of a closed tab is freed promptly.** A kernel whose page had connected and
+  whose last websocket closed is shut down ``disconnect_grace`` s later unless a page
+  reconnects (jupyter_server's own culler would wait ``cull_idle_timeout``). The page's
+  "shut my kernel down" request on unload is held for that grace too (for a reload);
+  the kernel of a page that never connected is shut down at once.
 - **A kernel handed to a page is safe until the page connects.** Voila keeps its pool's
   kernels from jupyter_server's idle culler, but a kernel's idle clock runs from its last
   message, the end of its pre-run, which can be long before a student arrives: a kernel
@@ -41,6 +47,7 @@ from __future__ import annotations
 import asyncio
 import weakref
 from datetime import timedelta
+from urllib.parse import parse_qs, urlsplit
 
 from jupyter_server._tz import utcnow
 from jupyter_server.services.kernels.kernelmanager import AsyncMappingKernelManager
@@ -51,6 +58,9 @@ from traitlets import Float, Int
 PAGE_CONNECT_S = 300.0
 #: The words that begin what a page and the log say when no kernel can be started.
 CLASS_FULL = "the class is full"
+#: The query parameter in which a page keeps its kernel's id (set by the class's template), so that
+#: a reload asks for its own kernel back.
+KERNEL_PARAMETER = "ueejam-kernel"
 
 
 class ClassFull(HTTPError):
@@ -90,6 +100,8 @@ class ClassKernelManager(AsyncMappingKernelManager):
         self._starting = 0  # kernels being started now (not in _kernels yet)
         self._initial_pool: int | None = None  # the pool's size before the class (the first fill)
         self._watched: weakref.WeakSet = weakref.WeakSet()  # pool tasks whose failure is logged
+        self._pages: dict[str, str] = {}  # kernel id -> the page it was rendered into, for a reload
+        self._stopping = False  # the server is shutting every kernel down
         if hasattr(type(self), "get_rendered_notebook"):  # Voila's pooling manager, built on this class
             self._wrap_voila_pool()
 
@@ -141,6 +153,9 @@ class ClassKernelManager(AsyncMappingKernelManager):
                     self.kernel_pools_config = config
 
         async def get_rendered_notebook(notebook_name, *args, **kwargs):
+            asked = requested_kernel(kwargs.get("extra_kernel_env_variables", {}).get("VOILA_REQUEST_URL", ""))
+            if asked is not None and self.can_hand_back(asked):
+                return self._hand_back(asked)
             pool = self._pools.setdefault(notebook_name, [])
             pool[:] = [t for t in pool if not (t.done() and (t.cancelled() or t.exception() is not None))]
             ready = [t for t in pool if t.done()]
@@ -155,13 +170,71 @@ class ClassKernelManager(AsyncMappingKernelManager):
                 if not pool:
                     voila_fill(delay=0, notebook_name=notebook_name)
                     self._watch_pools()
-            out = await voila_get(notebook_name, *args, **kwargs)
+            render_task, rendered_cache, kernel_id = await voila_get(notebook_name, *args, **kwargs)
             # safe from the culler until its page connects: a refill handed out between two cull passes
             # was never seen in the pool by note_handed_out, and was culled under a page still loading
-            self._awaiting_page.setdefault(out[2], utcnow())
-            return out
+            self._awaiting_page.setdefault(kernel_id, utcnow())
+            return asyncio.ensure_future(self._recorded(kernel_id, render_task)), rendered_cache, kernel_id
 
         self.fill_if_needed, self.get_rendered_notebook = fill_if_needed, get_rendered_notebook
+
+    async def _recorded(self, kernel_id: str, render_task: asyncio.Task):
+        """Voila's render task, unchanged for its page, keeping the whole page for a reload."""
+        rendered, rendering = await render_task
+        pieces = list(rendered)  # every snippet so far (Voila's page has sent the cached ones already)
+
+        async def rest():
+            async for snippet, cell in rendering:
+                pieces.append(snippet)
+                yield snippet, cell
+            if kernel_id in self._kernels:
+                self._pages[kernel_id] = "".join(pieces)
+
+        return rendered, rest()
+
+    def can_hand_back(self, kernel_id: str) -> bool:
+        """Whether ``kernel_id`` can go back to a reloaded page: alive, its whole page kept, its page gone."""
+        return (
+            kernel_id in self._pages
+            and kernel_id in self._kernels
+            and kernel_id in self._disconnected_at  # a page connected, then left (and none took it back since)
+            and self._kernel_connections.get(kernel_id, 0) <= 0
+        )
+
+    def _hand_back(self, kernel_id: str):
+        """Voila's (render task, rendered cells, kernel id) for a reload: the kept page, at once."""
+        del self._disconnected_at[kernel_id]  # taken: not culled as a page that left, nor handed back twice
+        self._awaiting_page[kernel_id] = utcnow()
+        self.log.info("Kernel %s handed back to its reloaded page", kernel_id)
+
+        async def nothing_more():
+            return
+            yield
+
+        done = asyncio.get_running_loop().create_future()
+        done.set_result(([self._pages[kernel_id]], nothing_more()))
+        return done, [], kernel_id
+
+    async def shutdown_kernel(self, kernel_id, *args, **kwargs):
+        """jupyter_server's shutdown; a page's own request (on unload) waits ``disconnect_grace``, for a reload."""
+        if not self._stopping and self._page_may_return(kernel_id):
+            self.log.info(
+                "Kernel %s: its page asks for a shutdown; kept %g s for a reload", kernel_id, self.disconnect_grace
+            )
+            return None
+        self._forget(kernel_id)
+        return await super().shutdown_kernel(kernel_id, *args, **kwargs)
+
+    async def shutdown_all(self, *args, **kwargs):
+        """jupyter_server's, for every kernel at once (the server stops)."""
+        self._stopping = True
+        return await super().shutdown_all(*args, **kwargs)
+
+    def _page_may_return(self, kernel_id: str) -> bool:
+        """A page connected to ``kernel_id`` and is still connected, or left less than the grace ago."""
+        if self.disconnect_grace <= 0 or kernel_id not in self._connected_once or kernel_id not in self._pages:
+            return False
+        return self._kernel_connections.get(kernel_id, 0) > 0 or not self.page_left(kernel_id)
 
     def _watch_pools(self) -> None:
         for pool in self._pools.values():
@@ -190,6 +263,7 @@ class ClassKernelManager(AsyncMappingKernelManager):
         super().notify_connect(kernel_id)
         self._connected_once.add(kernel_id)
         self._disconnected_at.pop(kernel_id, None)
+        self._awaiting_page.pop(kernel_id, None)  # its page came: the culler's own rules from now on
 
     def notify_disconnect(self, kernel_id):
         """jupyter_server's count of a kernel's connections; notes when the last one closed."""
@@ -218,12 +292,11 @@ class ClassKernelManager(AsyncMappingKernelManager):
 
     def awaits_its_page(self, kernel_id: str) -> bool:
         """Whether ``kernel_id`` was handed to a page that has not connected yet, within ``page_connect_timeout``."""
-        since = self._awaiting_page.get(kernel_id)
+        since = self._awaiting_page.get(kernel_id)  # cleared when a page connects (notify_connect)
         if since is None:
             return False
-        connected = self._kernel_connections.get(kernel_id, 0) > 0 or kernel_id in self._connected_once
-        if connected or kernel_id not in self._kernels:
-            del self._awaiting_page[kernel_id]  # connected (or gone): the culler's own rules from now on
+        if kernel_id not in self._kernels:
+            del self._awaiting_page[kernel_id]  # gone
             return False
         if utcnow() - since > timedelta(seconds=self.page_connect_timeout):
             del self._awaiting_page[kernel_id]
@@ -271,3 +344,10 @@ class ClassKernelManager(AsyncMappingKernelManager):
     def _forget(self, kernel_id: str) -> None:
         self._connected_once.discard(kernel_id)
         self._disconnected_at.pop(kernel_id, None)
+        self._pages.pop(kernel_id, None)
+
+
+def requested_kernel(url: str) -> str | None:
+    """The kernel id a page asks for back (:data:`KERNEL_PARAMETER` in its address), or None."""
+    values = parse_qs(urlsplit(url).query).get(KERNEL_PARAMETER, [])
+    return values[0] if len(values) == 1 and values[0] else None
