@@ -53,6 +53,7 @@ from jupyter_server._tz import utcnow
 from jupyter_server.services.kernels.kernelmanager import AsyncMappingKernelManager
 from tornado.web import HTTPError
 from traitlets import Float, Int
+from voila.utils import ENV_VARIABLE
 
 #: Seconds a page has, from the moment its kernel leaves the pool, to open its connection to it.
 PAGE_CONNECT_S = 300.0
@@ -153,7 +154,8 @@ class ClassKernelManager(AsyncMappingKernelManager):
                     self.kernel_pools_config = config
 
         async def get_rendered_notebook(notebook_name, *args, **kwargs):
-            asked = requested_kernel(kwargs.get("extra_kernel_env_variables", {}).get("VOILA_REQUEST_URL", ""))
+            request = kwargs.get("extra_kernel_env_variables", {})  # Voila's handler passes the page's address
+            asked = requested_kernel(request.get(ENV_VARIABLE.VOILA_REQUEST_URL, ""))
             if asked is not None and self.can_hand_back(asked):
                 return self._hand_back(asked)
             pool = self._pools.setdefault(notebook_name, [])
