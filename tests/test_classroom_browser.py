@@ -110,8 +110,9 @@ def _flight_time(page) -> float:
 
 
 def test_a_class_of_2_kernels_shows_the_app_on_reloads_and_new_arrivals_from_this_machine_only(tmp_path):
-    """A reload gets its own kernel back, with the student's setting; 5 new arrivals take the pool's
-    kernels (2, then the refills): before the refills, the third page load found none (it hung)."""
+    """5 reloads in a row, each of which gets its own kernel back, with the student's setting; then 5 new
+    arrivals take the pool's kernels (2, then the refills): before the refills, the third page load found
+    none (it hung)."""
     require_chromium()
     server = class_server(tmp_path, kernels=2)
     with server as (url, st, log_path, proc), chromium_page(timeout_ms=APP_TIMEOUT_MS) as page:
@@ -126,7 +127,7 @@ def test_a_class_of_2_kernels_shows_the_app_on_reloads_and_new_arrivals_from_thi
         _wait_ready(page, log_path, "T = 180 s", generation)
         kernel = _kernel_of(page)
         assert f"{KERNEL_PARAMETER}={kernel}" in page.url  # the page keeps its kernel in its address
-        for reload in range(1, 4):
+        for reload in range(1, 6):
             page.reload()
             _wait_ready(page, log_path, f"reload {reload}")
             assert _kernel_of(page) == kernel and _flight_time(page) == 180.0  # its own kernel, as it was left
@@ -142,7 +143,7 @@ def test_a_class_of_2_kernels_shows_the_app_on_reloads_and_new_arrivals_from_thi
         freed_within = st.disconnect_grace_s + 2 * st.cull_interval_s + 30
         assert _wait_kernels(proc.pid, st.spares, timeout=freed_within) <= st.spares  # only the pool's spares left
     log = log_path.read_text()
-    assert log.count("handed back to its reloaded page") == 3
+    assert log.count("handed back to its reloaded page") == 5
     assert server_log_errors(log) == []
 
 
