@@ -66,9 +66,6 @@ def test_a_short_class_in_chromium():
 
 
 # ----------------------------------------------------------------------------- reloads and a full class
-_READY_JS = """() => { const e = document.querySelector('.ueejam-status .ueejam-state');
-    const img = document.querySelector('.ueejam-figure');
-    return e && e.dataset.state === 'ready' && img && img.complete && img.naturalWidth > 0; }"""
 APP_TIMEOUT_MS = 120_000
 
 
@@ -154,7 +151,7 @@ def test_a_full_class_says_so_at_once_and_a_closed_tab_frees_its_kernel(tmp_path
         assert st.max_kernels == 1
         with chromium_page(timeout_ms=APP_TIMEOUT_MS) as first:
             first.goto(url)
-            first.wait_for_function(_READY_JS, timeout=APP_TIMEOUT_MS)
+            _wait_ready(first, log_path, "the first tab")
             second = first.context.browser.new_page()  # another tab, another student
             t0 = time.monotonic()
             response = second.goto(url)
@@ -170,7 +167,7 @@ def test_a_full_class_says_so_at_once_and_a_closed_tab_frees_its_kernel(tmp_path
                     break
                 time.sleep(st.cull_interval_s)
             assert response.status == 200, third.inner_text("body")
-            third.wait_for_function(_READY_JS, timeout=APP_TIMEOUT_MS)
+            _wait_ready(third, log_path, "a tab after the first closed")
         log = log_path.read_text()
     assert CLASS_FULL + ": this server runs 1 kernels" in log
     assert [e for e in server_log_errors(log) if CLASS_FULL not in e] == []

@@ -196,12 +196,8 @@ class ClassKernelManager(AsyncMappingKernelManager):
 
     def can_hand_back(self, kernel_id: str) -> bool:
         """Whether ``kernel_id`` can go back to a reloaded page: alive, its whole page kept, its page gone."""
-        return (
-            kernel_id in self._pages
-            and kernel_id in self._kernels
-            and kernel_id in self._disconnected_at  # a page connected, then left (and none took it back since)
-            and self._kernel_connections.get(kernel_id, 0) <= 0
-        )
+        # _disconnected_at: a page connected, then left, and none connected or took the kernel back since
+        return kernel_id in self._pages and kernel_id in self._kernels and kernel_id in self._disconnected_at
 
     def _hand_back(self, kernel_id: str):
         """Voila's (render task, rendered cells, kernel id) for a reload: the kept page, at once."""
@@ -236,7 +232,7 @@ class ClassKernelManager(AsyncMappingKernelManager):
         """A page connected to ``kernel_id`` and is still connected, or left less than the grace ago."""
         if self.disconnect_grace <= 0 or kernel_id not in self._connected_once or kernel_id not in self._pages:
             return False
-        return self._kernel_connections.get(kernel_id, 0) > 0 or not self.page_left(kernel_id)
+        return not self.page_left(kernel_id)
 
     def _watch_pools(self) -> None:
         for pool in self._pools.values():
@@ -338,8 +334,7 @@ class ClassKernelManager(AsyncMappingKernelManager):
                 kernel_id,
                 self.disconnect_grace,
             )
-            self._forget(kernel_id)
-            await self.shutdown_kernel(kernel_id)
+            await self.shutdown_kernel(kernel_id)  # past the grace: for good (and forgotten there)
             return None
         return await super().cull_kernel_if_idle(kernel_id)
 
