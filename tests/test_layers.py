@@ -69,7 +69,13 @@ def imports(path: Path) -> set[tuple[str, tuple[str, ...]]]:
 
 
 def project_files() -> dict[str, Path]:
-    return {module_name(p): p for d in ("ueejam", "benchmarks") for p in (ROOT / d).rglob("*.py")}
+    # ueejam/paper/checks holds the exercises' otter-grader checks: data files read by otter, not modules
+    return {
+        module_name(p): p
+        for d in ("ueejam", "benchmarks")
+        for p in (ROOT / d).rglob("*.py")
+        if p.parent.name != "checks"
+    }
 
 
 def graph() -> dict[str, set[str]]:
