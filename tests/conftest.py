@@ -12,6 +12,9 @@ FULL_RUN_ONLY = ("notebook", "browser", "server", "slow")
 #: The notebooks that take longest to run (Figure 5's sweep is about a third of all the
 #: notebooks' time), started first, so that both cores stay busy until the last one ends.
 LONGEST_FIRST = ("figure5", "modelling-choices", "table1")
+#: The fixtures of the book's builds (tests/book_support.py) and the build each needs; the builds start
+#: in the background when the notebooks end, if the session has a test that asks for one.
+BOOK_FIXTURES = {"built_book": "html", "student_book": "student", "book_pdf": "pdf"}
 #: Notebooks run at a time (each in a kernel of its own, one per core of the 2-core machines CI runs on).
 NOTEBOOK_WORKERS = 2
 
@@ -104,12 +107,29 @@ def executed(tmp_path_factory, shared_cache):
     pool.shutdown(cancel_futures=True)
 
 
+@pytest.fixture(scope="session")
+def book_builds(request, executed, tmp_path_factory):
+    """The book, its PDF and its student edition (:class:`book_support.BookBuilds`), those the session's
+    tests ask for, started in the background when the last notebook ends."""
+    import shutil
+
+    from book_support import BookBuilds
+
+    wanted = {kind for item in request.session.items for f, kind in BOOK_FIXTURES.items() if f in item.fixturenames}
+    if "pdf" in wanted and not all(shutil.which(tool) for tool in ("latexmk", "xelatex")):
+        wanted.discard("pdf")  # the PDF's test skips (or fails in CI) without TeX
+    builds = BookBuilds(executed, tmp_path_factory.mktemp("book"), kinds=wanted)
+    yield builds
+    builds.stop()
+
+
 @pytest.fixture(scope="session", autouse=True)
 def _notebooks_in_background(request):
     """When the book is built in this session (it needs every notebook of _toc.yml), its notebooks
     start at the session's start and run while the tests that need none run (those that read
-    them go last: :func:`pytest_collection_modifyitems`)."""
-    if any("built_book" in item.fixturenames for item in request.session.items):
+    them go last: :func:`pytest_collection_modifyitems`); the book's builds start as soon as they end."""
+    if any(f in item.fixturenames for item in request.session.items for f in BOOK_FIXTURES):
         from notebook_support import toc_notebooks
 
         request.getfixturevalue("executed").prefetch(toc_notebooks())
+        request.getfixturevalue("book_builds")

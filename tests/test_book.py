@@ -1,7 +1,8 @@
 """The built book, checked in headless Chromium as a student sees it, and as a PDF.
 
-The book is built (``jupyter-book build -W -n --keep-going``, warnings are errors) from the
-notebooks that the papermill tests executed, with execution turned off, then served on
+The book is built (``jupyter-book build -W -n --keep-going``, warnings are errors) with
+execution on, every notebook read from an execution cache that the papermill tests' runs
+filled (tests/book_support.py; nothing runs twice), in the background, then served on
 loopback and opened page by page at 1280 px and at 800 px: nothing in the main column is
 wider than the column (no sideways scrolling), no script logs an error, every image loads
 with no request leaving the machine, and each figure's smallest text is at least
@@ -22,16 +23,14 @@ import os
 import re
 import shutil
 import subprocess
-import sys
 import urllib.parse
 from pathlib import Path
 
-import nbformat
 import numpy as np
 import pytest
-import yaml
+from book_support import not_from_cache
 from browser_support import chromium_page, overflowing, serve_directory, text_contrasts
-from notebook_support import ROOT, toc_notebooks
+from notebook_support import ROOT
 from PIL import Image
 
 from ueejam import plotting
@@ -63,37 +62,14 @@ MATHJAX_DONE = """() => new Promise(done => {
 })"""
 
 
-def jupyter_book() -> str:
-    jb = shutil.which("jupyter-book", path=str(Path(sys.executable).parent)) or shutil.which("jupyter-book")
-    assert jb, "the jupyter-book command is not installed"
-    return jb
-
-
 @pytest.fixture(scope="module")
-def book_source(executed, tmp_path_factory) -> Path:
-    """The book's sources with the executed notebooks, and execution turned off."""
-    src = tmp_path_factory.mktemp("book-src")
-    for name in ("_toc.yml", "book"):
-        (shutil.copytree if (ROOT / name).is_dir() else shutil.copy)(ROOT / name, src / name)
-    config = yaml.safe_load((ROOT / "_config.yml").read_text())
-    config["execute"]["execute_notebooks"] = "off"  # the notebooks were executed by papermill
-    (src / "_config.yml").write_text(yaml.safe_dump(config))
-    (src / "notebooks").mkdir()
-    for name in toc_notebooks():  # run in the background from the session's start (conftest.executed)
-        nb, _ = executed(name)
-        nbformat.write(nb, src / "notebooks" / f"{name}.ipynb")
-    return src
-
-
-@pytest.fixture(scope="module")
-def built_book(book_source) -> Path:
-    res = subprocess.run(
-        [jupyter_book(), "build", str(book_source), "-W", "-n", "--keep-going"], capture_output=True, text=True
-    )
-    log = res.stdout + res.stderr
-    assert res.returncode == 0, log[-5000:]
+def built_book(book_builds) -> Path:
+    """The book's HTML, built in the background (conftest.book_builds) with every notebook from the cache."""
+    out, code, log = book_builds.wait("html")
+    assert code == 0, log[-5000:]
     assert not re.search(r": WARNING: ", log), "\n".join(l for l in log.splitlines() if ": WARNING: " in l)
-    return book_source / "_build" / "html"
+    assert not not_from_cache(log, book_builds.tree), "executed again instead of read from the cache"
+    return out / "html"
 
 
 @pytest.fixture(scope="module")
@@ -325,26 +301,29 @@ def _pdf_text(pdf: Path) -> str:
     return " ".join(text.split())
 
 
-def test_pdf_of_the_book(book_source, executed):
+@pytest.fixture(scope="module")
+def book_pdf(book_builds) -> Path:
+    """The book's PDF, built in the background (conftest.book_builds), or a skip without TeX."""
     missing = [tool for tool in ("latexmk", "xelatex", "pdfinfo", "pdftotext") if not shutil.which(tool)]
     if missing:
         reason = f"{', '.join(missing)} missing (.ci/run installs the Debian TeX packages)"
         if os.environ.get("UEEJAM_REQUIRE_LATEX") == "1":
             pytest.fail(f"UEEJAM_REQUIRE_LATEX=1 but {reason}", pytrace=False)
         pytest.skip(reason)
-    res = subprocess.run(
-        [jupyter_book(), "build", str(book_source), "--builder", "pdflatex"], capture_output=True, text=True
-    )
-    log = res.stdout + res.stderr
-    pdfs = sorted((book_source / "_build" / "latex").glob("*.pdf"))
-    assert res.returncode == 0 and pdfs, log[-5000:]
-    pages = _pdf_pages(pdfs[0])
+    out, code, log = book_builds.wait("pdf")
+    pdfs = sorted((out / "latex").glob("*.pdf"))
+    assert code == 0 and pdfs, log[-5000:]
+    return pdfs[0]
+
+
+def test_pdf_of_the_book(book_pdf, executed):
+    pages = _pdf_pages(book_pdf)
     ARTIFACTS.mkdir(parents=True, exist_ok=True)
-    shutil.copy(pdfs[0], ARTIFACTS / "ueejam.pdf")
-    print(f"\nthe book's PDF: {pages} pages, {pdfs[0].stat().st_size / 1e6:.1f} MB")
+    shutil.copy(book_pdf, ARTIFACTS / "ueejam.pdf")
+    print(f"\nthe book's PDF: {pages} pages, {book_pdf.stat().st_size / 1e6:.1f} MB")
     assert 40 <= pages <= 400, pages
     # every output has a form LaTeX renders (booktools.Shown): no "<IPython.core.display.HTML object>"
-    text = _pdf_text(pdfs[0])
+    text = _pdf_text(book_pdf)
     placeholders = re.findall(r"<?IPython\.core\.display\.\w+ object>?", text)
     assert not placeholders, f"{len(placeholders)} outputs printed as placeholders: {placeholders[:3]}"
     # Table I as the book computed it: each of our numbers, and the paper's beside them

@@ -1,137 +1,62 @@
-"""The student edition: the book built with every solution removed (book/_ext/student_edition.py).
+"""The student edition (book/_ext/student_edition.py), checked where a lecturer would publish it.
 
-The whole book is built from a copy of its sources with ``UEEJAM_STUDENT_EDITION=1``, as the
-README's command does, but with execution off (the notebooks as committed, without outputs:
-the glued numbers are missing, the pages' exercises and solutions are not). Each page must
-hold every exercise its source declares and none of its solutions: no solution admonition,
-and none of the solutions' lines, whether a ``solution`` directive's text or the cells
-between ``solution-start`` and ``solution-end``. The same check on a default build of two
-pages finds those lines, so the test would see a solution that stays.
+It is built as the README says (``UEEJAM_STUDENT_EDITION=1``) with execution on, every
+notebook read from the execution cache that the book's own build reads (tests/book_support.py:
+nothing runs twice), in the background while the other tests run. Then the whole output
+folder, ``_build/html`` with ``_sources`` (what the pages' download buttons serve),
+``_downloads``, ``_images``, the search index and every page, is searched for what a student
+must not see there:
+
+- the text of every solution: the lines of each ``solution`` directive and of each gated
+  solution (``solution-start`` ... ``solution-end``), its code cells included, as far as
+  the page does not show the same words outside its solutions;
+- every glue value computed in a solution's cells: its name (a page that cites it) and its
+  value as rendered (in the formats the book's glue roles give it), where the value is
+  distinctive enough to be found only where it leaked;
+- the outputs of the check cells (in the full build they ran on the solution's answer).
+
+Nothing is planted: the secrets come from the committed notebooks and their executed
+outputs. Each leak is reported with the page of its solution, the exercise's label and the
+file of the edition that shows it. The same search over the full book finds every solution,
+so the search would see a solution that stays.
 """
 
 from __future__ import annotations
 
+import ast
 import html
-import os
+import json
 import re
-import shutil
-import subprocess
-import sys
+from dataclasses import dataclass
 from pathlib import Path
 
 import nbformat
 import pytest
-import yaml
-from notebook_support import ROOT
+from book_support import not_from_cache
+from notebook_support import GLUE_MIME, ROOT
 
-#: A line of a solution long enough to be found only where the solution is shown.
-MIN_SNIPPET = 24
+from ueejam.paper import exercises
+
 pytestmark = pytest.mark.notebook  # it builds the book
 
+#: A piece of a solution's text long enough to be found only where the solution is shown.
+MIN_SNIPPET = 24
 #: Roles, math, inline code and markup characters: what a page shows differently from its source.
 MARKUP = re.compile(r"\{[^}]*\}`[^`]*`|\$[^$]*\$|`[^`]*`|\[[^]]*\]\([^)]*\)|[{}$`*\\<>&|#\[\]]|^\s*(?:-|\d+\.)\s")
-OPEN_FENCE = re.compile(r"^(`{3,}|:{3,})\{(exercise|solution|solution-start|solution-end)\}\s*(\S*)")
+#: A glue role of the book's text: ``{glue:text}`key:.2f```, ``{glue:}`page.ipynb::key```.
+GLUE_ROLE = re.compile(r"\{glue(?::\w+)?\}`(?:[^`]*::)?([\w-]+)(?::([^`]*))?`")
+#: Files of the output folder that are not text.
+BINARY = {".png", ".jpg", ".jpeg", ".gif", ".ico", ".woff", ".woff2", ".ttf", ".eot", ".otf", ".pdf", ".zip"}
 
 
-def jupyter_book() -> str:
-    jb = shutil.which("jupyter-book", path=str(Path(sys.executable).parent)) or shutil.which("jupyter-book")
-    assert jb, "the jupyter-book command is not installed"
-    return jb
+@dataclass(frozen=True)
+class Secret:
+    """Something of a solution that the student edition must not show."""
 
-
-def _cells(page: str) -> list[tuple[str, str]]:
-    """(cell type, source) of a page: a notebook's cells, or a Markdown page as one cell."""
-    path = ROOT / page
-    if path.suffix == ".ipynb":
-        return [(c.cell_type, c.source) for c in nbformat.read(path, as_version=4).cells]
-    return [("markdown", path.read_text())]
-
-
-def exercises_and_solutions(page: str) -> tuple[list[str], list[list[str]]]:
-    """The exercise labels of a page, and for each solution the pieces of text (:func:`snippets`) that
-    show it and that nothing else on the page shows."""
-    labels, solutions, outside = [], [], set()
-    gated = None  # the lines of the gated solution being read
-    for kind, source in _cells(page):
-        if kind == "code":
-            if gated is not None:
-                gated += source.splitlines()
-            else:
-                outside.update(line.strip() for line in source.splitlines())
-            continue
-        lines = source.splitlines()
-        i = 0
-        while i < len(lines):
-            m = OPEN_FENCE.match(lines[i])
-            if not m:
-                (gated.append if gated is not None else outside.add)(lines[i].strip())
-                i += 1
-                continue
-            fence, name = m.group(1), m.group(2)
-            body = []
-            i += 1
-            while i < len(lines) and lines[i].strip() != fence:
-                body.append(lines[i])
-                i += 1
-            i += 1  # the closing fence
-            if name == "exercise":
-                labels += [b.split(":label:", 1)[1].strip() for b in body if b.startswith(":label:")]
-                outside.update(b.strip() for b in body)  # the exercise's own words stay on the student's page
-            elif name == "solution":
-                solutions.append(body)
-            elif name == "solution-start":
-                gated = []
-            elif name == "solution-end":
-                solutions.append(gated)
-                gated = None
-    # what also stands outside the solutions (a skeleton's code, the exercise's own words) is not solution text
-    shown = " ".join(" ".join(o.split()) for o in outside if o)
-    return labels, [[s for s in snippets(sol) if s not in shown] for sol in solutions]
-
-
-def snippets(lines: list[str]) -> list[str]:
-    """Pieces of a solution's lines that its page shows verbatim: the plain text between roles, math
-    and markup (and not a directive's options)."""
-    found = []
-    for line in lines:
-        if line.strip().startswith(":"):
-            continue
-        for piece in MARKUP.split(line):
-            piece = piece.strip(" .,;:()")
-            if len(piece) >= MIN_SNIPPET and " " in piece:
-                found.append(piece)
-    return found
-
-
-def page_text(path: Path) -> str:
-    """A built page's article text, tags removed, whitespace collapsed."""
-    page = path.read_text()
-    article = page.split('<article class="bd-article"', 1)[-1].split("</article>", 1)[0]
-    article = re.sub(r"<(script|style)\b.*?</\1>", " ", article, flags=re.S)
-    return " ".join(html.unescape(re.sub(r"<[^>]+>", "", article)).split())
-
-
-def build(src: Path, pages: list[str] | None, student: bool) -> Path:
-    """Build a copy of the book's sources (only ``pages`` if given), execution off; the HTML's folder."""
-    shutil.copytree(ROOT / "book", src / "book")
-    shutil.copytree(ROOT / "notebooks", src / "notebooks", ignore=shutil.ignore_patterns("*-out", ".ipynb*"))
-    config = yaml.safe_load((ROOT / "_config.yml").read_text())
-    config["execute"]["execute_notebooks"] = "off"
-    (src / "_config.yml").write_text(yaml.safe_dump(config))
-    if pages:
-        toc = {"format": "jb-book", "root": "book/intro", "chapters": [{"file": p.rsplit(".", 1)[0]} for p in pages]}
-        (src / "_toc.yml").write_text(yaml.safe_dump(toc))
-    else:
-        shutil.copy(ROOT / "_toc.yml", src / "_toc.yml")
-    env = {k: v for k, v in os.environ.items() if k != "UEEJAM_STUDENT_EDITION"}
-    if student:
-        env["UEEJAM_STUDENT_EDITION"] = "1"
-    out = src / "out"
-    res = subprocess.run(
-        [jupyter_book(), "build", str(src), "--path-output", str(out)], capture_output=True, text=True, env=env
-    )
-    assert res.returncode == 0, (res.stdout + res.stderr)[-5000:]
-    return out / "_build" / "html"
+    page: str  #: the source page of the solution
+    label: str  #: the exercise it solves
+    kind: str  #: "text", "glue name" or "glue value"
+    text: str  #: what to look for
 
 
 def toc_pages() -> list[str]:
@@ -142,37 +67,195 @@ def toc_pages() -> list[str]:
     return found
 
 
-@pytest.fixture(scope="module")
-def student_book(tmp_path_factory) -> Path:
-    return build(tmp_path_factory.mktemp("student"), None, student=True)
+def as_notebook(page: str, executed: dict) -> nbformat.NotebookNode:
+    """A page as a notebook: its executed notebook (outputs included), or a Markdown page as one cell."""
+    path = ROOT / page
+    if path.suffix == ".ipynb":
+        return executed[path.stem]
+    return nbformat.v4.new_notebook(cells=[nbformat.v4.new_markdown_cell(path.read_text())])
 
 
-def test_student_edition_holds_every_exercise_and_no_solution(student_book):
-    counts, problems = {}, []
-    for page in toc_pages():
-        labels, solutions = exercises_and_solutions(page)
-        if not labels and not solutions:
+def normal(text: str) -> str:
+    return " ".join(text.split())
+
+
+def snippets(lines) -> list[str]:
+    """Pieces of a solution's lines that a page shows verbatim: the plain text between roles, math
+    and markup (and not a directive's options)."""
+    found = []
+    for line in lines:
+        if line.strip().startswith(":"):
             continue
-        built = student_book / page.rsplit(".", 1)[0]
-        markup = built.with_suffix(".html").read_text()
-        text = page_text(built.with_suffix(".html"))
+        for piece in MARKUP.split(line):
+            piece = piece.strip(" .,;:()")
+            if len(piece) >= MIN_SNIPPET and " " in piece:
+                found.append(normal(piece))
+    return found
+
+
+def glue_formats(pages: dict[str, nbformat.NotebookNode]) -> dict[str, set[str]]:
+    """Glue key -> the format specs the book's roles render it with ("" for the plain form)."""
+    formats: dict[str, set[str]] = {}
+    for nb in pages.values():
+        for cell in nb.cells:
+            if cell.cell_type == "markdown":
+                for key, spec in GLUE_ROLE.findall(cell.source):
+                    formats.setdefault(key, {""}).add(spec)
+    return formats
+
+
+def glued(cell) -> dict[str, str]:
+    """The glue outputs of a cell: name -> its text/plain form."""
+    return {
+        out["metadata"]["scrapbook"]["name"]: out["data"][GLUE_MIME]
+        for out in cell.get("outputs", [])
+        if out.get("metadata", {}).get("scrapbook") and GLUE_MIME in out.get("data", {})
+    }
+
+
+def renderings(text: str, specs: set[str]) -> set[str]:
+    """A glued value's text/plain form as the book renders it with each format spec."""
+    try:
+        value = ast.literal_eval(text)
+    except (ValueError, SyntaxError):
+        value = text
+    shown = {str(value) if isinstance(value, str) else text}
+    for spec in specs - {""}:
+        try:
+            shown.add(format(value, spec))
+        except (TypeError, ValueError):
+            pass
+    return {s.strip() for s in shown}
+
+
+def distinctive(text: str) -> bool:
+    """A rendered value found only where it is shown: a number with 3 significant digits or more, or a
+    phrase of two words or more (not a lone count, a flag or a short word)."""
+    if re.fullmatch(r"[-+−]?[\d.,]+(e[-+]?\d+)?\s*%?", text):
+        return len(re.sub(r"\D", "", text.split("e")[0]).lstrip("0")) >= 3
+    return len(text) >= 8 and " " in text.strip()
+
+
+def secrets(pages: dict[str, nbformat.NotebookNode]) -> list[Secret]:
+    """Every solution's text, and the names and rendered values of the glue its cells compute."""
+    formats, found = glue_formats(pages), []
+    for page, nb in pages.items():
+        shown = normal(" ".join(c.source for c in exercises.student_notebook(nb).cells))
+        outside = {  # what the page glues outside its solutions shows anyway
+            r
+            for i, cell in enumerate(nb.cells)
+            if not any(i in s.cells for s in exercises.solutions(nb))
+            for name, text in glued(cell).items()
+            for r in renderings(text, formats.get(name, {""}))
+        }
+        for sol in exercises.solutions(nb):
+            code = [line for source in sol.code for line in source.splitlines()]
+            found += [Secret(page, sol.label, "text", s) for s in snippets([*sol.text, *code]) if s not in shown]
+            for i in sol.cells:
+                for name, text in glued(nb.cells[i]).items():
+                    found.append(Secret(page, sol.label, "glue name", name))
+                    found += [
+                        Secret(page, sol.label, "glue value", r)
+                        for r in renderings(text, formats.get(name, {""}))
+                        if distinctive(r) and r not in outside
+                    ]
+    return found
+
+
+def folder_texts(folder: Path) -> dict[str, str]:
+    """Every text file of a built book's folder: relative path -> its text as a reader gets it (a page's
+    tags removed and entities decoded, a notebook's cells and outputs), whitespace collapsed."""
+    texts = {}
+    for path in sorted(p for p in folder.rglob("*") if p.is_file() and p.suffix.lower() not in BINARY):
+        try:
+            raw = path.read_text()
+        except UnicodeDecodeError:
+            continue
+        if path.suffix == ".html":
+            raw = html.unescape(re.sub(r"<[^>]+>", " ", re.sub(r"<(script|style)\b.*?</\1>", " ", raw, flags=re.S)))
+        elif path.suffix == ".ipynb":
+            nb = json.loads(raw)
+            parts = ["".join(c.get("source", "")) for c in nb.get("cells", [])]
+            parts += [json.dumps(o) for c in nb.get("cells", []) for o in c.get("outputs", [])]
+            raw = "\n".join(parts)
+        texts[str(path.relative_to(folder))] = normal(raw)
+    return texts
+
+
+def _pattern(secret: Secret) -> re.Pattern:
+    text = re.escape(normal(secret.text))
+    if secret.kind == "glue name":
+        return re.compile(rf"(?<![\w-]){text}(?![\w-])")
+    if secret.kind == "glue value":
+        return re.compile(rf"(?<![\w.]){text}(?![\d])")
+    return re.compile(text)
+
+
+def leaks(found: list[Secret], texts: dict[str, str]) -> list[str]:
+    """Each secret found in the folder's files: "page, exercise: kind 'text' in file"."""
+    out = []
+    for secret in found:
+        needle, pattern = normal(secret.text), _pattern(secret)
+        where = [rel for rel, text in texts.items() if needle in text and pattern.search(text)]
+        out += [f"{secret.page}, {secret.label}: {secret.kind} {secret.text!r} in {rel}" for rel in where]
+    return out
+
+
+@pytest.fixture(scope="module")
+def student_book(book_builds) -> Path:
+    """The student edition's HTML folder, built in the background (conftest.book_builds)."""
+    out, code, log = book_builds.wait("student")
+    assert code == 0, log[-5000:]
+    assert not not_from_cache(log, book_builds.tree), "executed again instead of read from the book's cache"
+    return out / "html"
+
+
+@pytest.fixture(scope="module")
+def pages(book_builds, student_book) -> dict[str, nbformat.NotebookNode]:
+    """The book's pages with their executed outputs (the cache's), by source path."""
+    return {page: as_notebook(page, book_builds.notebooks) for page in toc_pages()}
+
+
+def test_student_edition_shows_every_exercise_and_leaks_no_solution(student_book, pages):
+    texts = folder_texts(student_book)
+    problems, counts = [], {}
+    for page, nb in pages.items():
+        labels = exercises.exercise_labels(nb)
+        if not labels:
+            continue
         counts[page] = len(labels)
-        problems += [f"{page}: exercise {label} missing" for label in labels if f'id="{label}"' not in markup]
-        if re.search(r'class="solution[ "]', markup):
+        built = (student_book / page).with_suffix(".html").read_text()
+        problems += [f"{page}, {label}: the exercise is missing" for label in labels if f'id="{label}"' not in built]
+        if re.search(r'class="solution[ "]', built):
             problems.append(f"{page}: a solution admonition is on the page")
-        problems += [f"{page}: solution text on the page: {s!r}" for sol in solutions for s in sol if s in text]
-    print("\nexercises per page in the student edition:", counts)
+        for label in exercises.checked_labels(nb):
+            if re.search(rf"{re.escape(label)}(</pre></strong>)? (passed|results)", built):
+                problems.append(f"{page}, {label}: the check cell shows the full build's output")
+    for path in sorted(student_book.rglob("*.ipynb")):  # the downloads
+        sols = exercises.solutions(nbformat.read(path, as_version=4))
+        problems += [f"{path.relative_to(student_book)}: serves the solution of {s.label}" for s in sols]
+    problems += leaks(secrets(pages), texts)
+    print(f"\nexercises per page in the student edition: {counts}; {len(texts)} files searched")
     assert sum(counts.values()) >= 20, counts
+    assert not problems, f"{len(problems)} leaks:\n" + "\n".join(problems)
+
+
+def test_the_search_finds_every_solution_in_the_full_book(built_book, pages):
+    """The same search over the book with its solutions finds each one, on its own page; each check
+    cell there says its solution passed."""
+    found = secrets(pages)
+    problems = []
+    for page, nb in pages.items():
+        texts = folder_texts(built_book / Path(page).parent)
+        own = {k: v for k, v in texts.items() if k == Path(page).with_suffix(".html").name}
+        for sol in exercises.solutions(nb):
+            mine = [s for s in found if s.page == page and s.label == sol.label and s.kind == "text"]
+            if not mine:
+                problems.append(f"{page}, {sol.label}: a solution with no text of its own to look for")
+            elif not leaks(mine, own):
+                problems.append(f"{page}, {sol.label}: not found in the full book: {mine[0].text!r}")
+        built = (built_book / page).with_suffix(".html").read_text()
+        for label in exercises.checked_labels(nb):
+            if not re.search(rf"{re.escape(label)}(</pre></strong>)? passed", built):
+                problems.append(f"{page}, {label}: the check does not say passed in the full book")
     assert not problems, "\n".join(problems)
-
-
-def test_default_build_shows_the_solutions_the_student_edition_removes(tmp_path):
-    pages = ["notebooks/robust.ipynb", "notebooks/los-nlos.ipynb"]  # gated and plain solutions
-    book = build(tmp_path, pages, student=False)
-    for page in pages:
-        _, solutions = exercises_and_solutions(page)
-        assert solutions, page
-        text = page_text(book / page.replace(".ipynb", ".html"))
-        for found in solutions:
-            assert found, f"{page}: a solution with no text of its own to look for"
-            assert any(s in text for s in found), f"{page}: solution not shown in the default build: {found[:2]}"

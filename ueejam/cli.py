@@ -4,6 +4,7 @@
 - solve: solve a scenario file (--set overrides) by one or more algorithms; write the records
 - scenario: print a Table I case as a scenario file
 - classroom: serve the classroom explorer to a class (``ueejam[explorer]``)
+- homework: an otter-grader assignment from notebooks: student notebooks and an autograder (``ueejam[book]``)
 
 The benchmarks (solver, explorer, robust, channel, classroom) are ``python -m benchmarks`` (repository root).
 """
@@ -178,6 +179,16 @@ def cmd_scenario(args) -> int:
     return 0
 
 
+def cmd_homework(args) -> int:
+    from .paper.homework import make_assignment
+
+    out = Path(args.out)
+    zip_path = make_assignment([Path(p) for p in args.notebooks], out, args.requirements)
+    print(f"wrote {out / 'student'} (the student notebooks) and {zip_path} (the autograder)")
+    print(f"grade a submission: otter run -a {zip_path} SUBMISSION.ipynb")
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="python -m ueejam", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
@@ -228,6 +239,20 @@ def main(argv: list[str] | None = None) -> int:
     p = sub.add_parser("scenario", help="print a Table I case as a TOML scenario file")
     p.add_argument("case", type=int, choices=tuple(PAPER_CASES))
     p.set_defaults(func=cmd_scenario)
+
+    p = sub.add_parser(
+        "homework",
+        help="an otter-grader assignment from notebooks: student notebooks and an autograder",
+        description="Write DIR/student/*.ipynb (each notebook without its solutions, with its exercises' "
+        "public checks) and DIR/autograder.zip (otter-grader's autograder, the checks' hidden cases "
+        "included); grade a submission with `otter run -a DIR/autograder.zip SUBMISSION.ipynb`.",
+    )
+    p.add_argument("notebooks", nargs="+", metavar="NOTEBOOK", help="notebooks with check cells (tag check)")
+    p.add_argument("--out", default="homework", metavar="DIR", help="output directory (default homework)")
+    p.add_argument(
+        "--requirements", metavar="FILE", help="pip requirements for otter's grading image (not for otter run)"
+    )
+    p.set_defaults(func=cmd_homework)
 
     from .classroom.server import add_commands as add_classroom_commands
 
