@@ -158,7 +158,7 @@ def _smallest_text(server: str, built_book: Path, src: str) -> float | None:
         data = base64.b64decode(src.split(",", 1)[1])
     else:
         data = (built_book / urllib.parse.unquote(urllib.parse.urlsplit(src).path).lstrip("/")).read_bytes()
-    if data.lstrip()[:5] in (b"<?xml", b"<svg ", b"<!DOC"):  # a drawing (the roadmap's Graphviz diagram): its fonts
+    if data.lstrip()[:5] in (b"<?xml", b"<svg ", b"<!DOC"):  # a drawing in SVG: its fonts
         return _smallest_svg_text(data.decode())
     value = Image.open(io.BytesIO(data)).info.get(plotting.TEXT_PX_KEY)
     return None if value is None else float(value)

@@ -126,6 +126,8 @@ def test_method_pages_write_their_steps(executed):
     assert dk["dk_ex_zero_solves"] >= dk["dk_inner"] and dk["dk_ex_zero_change"] < 1e-3
     nb, _ = executed("roadmap")
     rm = glued(nb)
-    assert rm["rm_ex_dcp_18"] == "yes" and rm["rm_ex_dcp_11c"] == "no" and rm["rm_ex_count_ok"] == "yes"
-    diagram = [o for c in nb.cells for o in c.get("outputs", []) if "image/svg+xml" in o.get("data", {})]
-    assert diagram and "image/png" in diagram[0]["data"] and "(25)" in diagram[0]["data"]["image/svg+xml"]
+    assert rm["rm_moves"] == 5 and rm["rm_cvxpy_vars"] == (10 + rm["rm_M"]) * rm["rm_N"]  # Theta and w[n]
+    checks = [o["data"]["text/plain"] for c in nb.cells if "check" in c.metadata.get("tags", []) for o in c.outputs]
+    assert checks == ["rm-ex-dcp results: All test cases passed!", "rm-ex-count results: All test cases passed!"]
+    diagram = [o for c in nb.cells for o in c.get("outputs", []) if "image/png" in o.get("data", {})]
+    assert len(diagram) == 1 and "image/svg+xml" not in diagram[0]["data"]  # matplotlib's: no system program
