@@ -24,13 +24,38 @@ def test_html_table_becomes_a_captioned_pipe_table():
     ]
 
 
-def test_spanned_headings_merge_into_one_row_and_markup_survives():
+def test_grouped_headings_stay_grouped_and_markup_survives():
     markup = (
         "<style>td {color: red}</style><p>Table <b>I</b>:</p><table><thead>"
         '<tr><th rowspan="2">alg</th><th colspan="2">EE</th></tr><tr><th>paper</th><th>ours</th></tr>'
         "</thead><tbody><tr><td>A</td><td>1</td><td><b>2</b></td></tr></tbody></table>"
     )
-    assert html_to_markdown(markup) == "Table **I**:\n\n| alg | EE paper | EE ours |\n|---|---|---|\n| A | 1 | **2** |"
+    # grouped columns stay grouped in the PDF: a LaTeX tabular, the group's title over its columns
+    assert html_to_markdown(markup) == "\n".join(
+        [
+            "Table **I**:",
+            "",
+            "```{raw} latex",
+            "\\begin{center}\\small\\setlength{\\tabcolsep}{3pt}",
+            "\\begin{tabular}{lrr}",
+            "\\hline",
+            " & \\multicolumn{2}{c}{EE} \\\\ \\cline{2-3}",
+            "alg & paper & ours \\\\",
+            "\\hline",
+            "A & 1 & \\textbf{2} \\\\",
+            "\\hline",
+            "\\end{tabular}",
+            "\\end{center}",
+            "```",
+        ]
+    )
+
+
+def test_a_table_with_one_heading_row_is_a_pipe_table():
+    markup = (
+        "<table><thead><tr><th>alg</th><th>EE</th></tr></thead><tbody><tr><td>A</td><td>-1</td></tr></tbody></table>"
+    )
+    assert html_to_markdown(markup) == "| alg | EE |\n|---|---|\n| A | \u22121 |"
 
 
 def test_shown_gives_html_to_the_web_and_markdown_to_latex():

@@ -128,7 +128,7 @@ class _TableParser(HTMLParser):
             span = {k: int(attrs.get(k) or 1) for k in ("colspan", "rowspan")}
             self.cell = {"text": "", "head": tag == "th", **span}
         elif tag == "br":
-            self._text(" ")
+            self._text("\n" if self.cell is not None else " ")  # a heading's line break, kept for LaTeX
         elif tag in ("b", "strong"):
             self._text("**")
         elif tag in ("i", "em"):
@@ -188,8 +188,86 @@ def _grid(rows: list[list[dict]]) -> list[list[str]]:
     return [[c or "" for c in line] for line in grid]
 
 
+#: LaTeX's special characters in text, and what stands for each.
+_LATEX_ESCAPES = {
+    "\\": r"\textbackslash{}",
+    "&": r"\&",
+    "%": r"\%",
+    "$": r"\$",
+    "#": r"\#",
+    "_": r"\_",
+    "{": r"\{",
+    "}": r"\}",
+    "~": r"\textasciitilde{}",
+    "^": r"\textasciicircum{}",
+}
+#: A table cell that holds a number (right-aligned in the PDF).
+_NUMBER = re.compile(r"\**[-+−]?[\d.,]+\s*%?\**|–|")
+
+
+def _latex(text: str) -> str:
+    """A cell's text (with the parser's ``**bold**``) as LaTeX."""
+    parts = re.split(r"\*\*(.+?)\*\*", MINUS.sub("\u2212", " ".join(text.split())))
+    escaped = ["".join(_LATEX_ESCAPES.get(ch, ch) for ch in part) for part in parts]
+    return "".join(rf"\textbf{{{e}}}" if i % 2 else e for i, e in enumerate(escaped))
+
+
+def _latex_heading(rows: list[list[dict]], width: int) -> list[str]:
+    """Heading rows with spanned cells as LaTeX rows: a column group's title over its columns (with a
+    rule under it), a cell spanning rows set line by line at the bottom of its rows."""
+    texts: dict[tuple[int, int], tuple[int, str]] = {}  # (row, column) -> (colspan, text)
+    taken: set[tuple[int, int]] = set()
+    for i, row in enumerate(rows):
+        j = 0
+        for cell in row:
+            while (i, j) in taken:
+                j += 1
+            taken |= {(i + di, j + dj) for di in range(cell["rowspan"]) for dj in range(cell["colspan"])}
+            lines = [t.strip() for t in cell["text"].split("\n") if t.strip()] or [""]
+            lines = [" ".join(lines[: len(lines) - cell["rowspan"] + 1]), *lines[len(lines) - cell["rowspan"] + 1 :]]
+            for k, line in enumerate(lines):
+                texts[(i + cell["rowspan"] - len(lines) + k, j)] = (cell["colspan"], line)
+            j += cell["colspan"]
+    out = []
+    for i in range(len(rows)):
+        cells, rules, j = [], [], 0
+        while j < width:
+            span, text = texts.get((i, j), (1, ""))
+            cells.append(rf"\multicolumn{{{span}}}{{c}}{{{_latex(text)}}}" if span > 1 else _latex(text))
+            if span > 1:
+                rules.append(rf"\cline{{{j + 1}-{j + span}}}")
+            j += span
+        out.append(" & ".join(cells) + r" \\" + "".join(f" {r}" for r in rules))
+    return out
+
+
+def _latex_table(table: dict) -> str:
+    """A table with grouped columns (several heading rows) as a LaTeX tabular: each group's title spans
+    its columns, as on the web page; the text does not wrap; a rule where the first column changes."""
+    body = _grid(table["body"])
+    width = max(len(r) for r in _grid(table["head"]) + body)
+    align = "".join("r" if all(_NUMBER.fullmatch(r[j]) for r in body if j < len(r)) else "l" for j in range(width))
+    lines = [r"\hline", *_latex_heading(table["head"], width), r"\hline"]
+    for k, row in enumerate(body):
+        if k and row[0] != body[k - 1][0]:
+            lines.append(r"\hline")
+        lines.append(" & ".join(_latex(c) for c in (row + [""] * width)[:width]) + r" \\")
+    lines.append(r"\hline")
+    size = next((size for columns, size in LATEX_SIZES if width >= columns), "small")
+    caption = f"{_latex(table['caption'])}\n\n" if table["caption"] else ""
+    tabular = "\n".join(lines)
+    return (
+        f"```{{raw}} latex\n{caption}\\begin{{center}}\\{size}\\setlength{{\\tabcolsep}}{{3pt}}\n"
+        f"\\begin{{tabular}}{{{align}}}\n{tabular}\n\\end{{tabular}}\n\\end{{center}}\n```"
+    )
+
+
 def _markdown_table(table: dict) -> str:
-    """One parsed table as a MyST table (a pipe table, in a ``table`` directive when it has a caption)."""
+    """One parsed table as MyST: a pipe table (in a ``table`` directive when it has a caption); a table
+    with grouped columns (several heading rows) as a LaTeX tabular that keeps the groups (the PDF
+    is the only reader of this form)."""
+    if len(table["head"]) > 1:
+        return _latex_table(table)
     head, body = _grid(table["head"]), _grid(table["body"])
     width = max((len(r) for r in head + body), default=0)
     if head:  # several heading rows (colspan/rowspan) become one: the texts of each column, top to bottom
