@@ -16,6 +16,7 @@ import shutil
 import subprocess
 import sys
 import threading
+import time
 from pathlib import Path
 
 import nbformat
@@ -72,10 +73,11 @@ class Build:
     """One ``jupyter-book build`` of a tree, run in the background; :meth:`result` waits for it."""
 
     def __init__(self, tree: Path, out: Path, args: list[str], student: bool = False):
+        self.ended: float | None = None
         env = {k: v for k, v in os.environ.items() if k != "UEEJAM_STUDENT_EDITION"}
         if student:
             env["UEEJAM_STUDENT_EDITION"] = "1"
-        self.out, self.log_path = out, out.with_suffix(".log")
+        self.out, self.log_path, self.started = out, out.with_suffix(".log"), time.monotonic()
         out.mkdir(parents=True, exist_ok=True)
         with self.log_path.open("w") as log:
             self.process = subprocess.Popen(
@@ -86,9 +88,11 @@ class Build:
             )
 
     def result(self) -> tuple[int, str]:
-        """(return code, log) once the build has ended."""
+        """(return code, log) once the build has ended; the log ends with the build's wall time."""
         code = self.process.wait()
-        return code, self.log_path.read_text()
+        if self.ended is None:
+            self.ended = time.monotonic()
+        return code, self.log_path.read_text() + f"\nbuilt in {self.ended - self.started:.0f} s\n"
 
     def stop(self) -> None:
         if self.process.poll() is None:

@@ -123,6 +123,22 @@ def book_builds(request, executed, tmp_path_factory):
     builds.stop()
 
 
+@pytest.fixture(scope="session")
+def built_book(book_builds):
+    """The book's HTML folder, built in the background (:func:`book_builds`), warnings as errors, with
+    every notebook read from the execution cache."""
+    import re
+
+    from book_support import not_from_cache
+
+    out, code, log = book_builds.wait("html")
+    assert code == 0, log[-5000:]
+    assert not re.search(r": WARNING: ", log), "\n".join(line for line in log.splitlines() if ": WARNING: " in line)
+    assert not not_from_cache(log, book_builds.tree), "executed again instead of read from the cache"
+    print(f"\nthe book: {log.strip().splitlines()[-1]}")
+    return out / "html"
+
+
 @pytest.fixture(scope="session", autouse=True)
 def _notebooks_in_background(request):
     """When the book is built in this session (it needs every notebook of _toc.yml), its notebooks

@@ -28,7 +28,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from book_support import not_from_cache
 from browser_support import chromium_page, overflowing, serve_directory, text_contrasts
 from notebook_support import ROOT
 from PIL import Image
@@ -60,16 +59,6 @@ MATH_PAGE = "notebooks/system-model.html"
 MATHJAX_DONE = """() => new Promise(done => {
   if (window.MathJax && MathJax.Hub) MathJax.Hub.Register.StartupHook('End', done); else done();
 })"""
-
-
-@pytest.fixture(scope="module")
-def built_book(book_builds) -> Path:
-    """The book's HTML, built in the background (conftest.book_builds) with every notebook from the cache."""
-    out, code, log = book_builds.wait("html")
-    assert code == 0, log[-5000:]
-    assert not re.search(r": WARNING: ", log), "\n".join(l for l in log.splitlines() if ": WARNING: " in l)
-    assert not not_from_cache(log, book_builds.tree), "executed again instead of read from the cache"
-    return out / "html"
 
 
 @pytest.fixture(scope="module")
@@ -313,6 +302,7 @@ def book_pdf(book_builds) -> Path:
     out, code, log = book_builds.wait("pdf")
     pdfs = sorted((out / "latex").glob("*.pdf"))
     assert code == 0 and pdfs, log[-5000:]
+    print(f"\nthe PDF: {log.strip().splitlines()[-1]}")
     return pdfs[0]
 
 

@@ -45,6 +45,8 @@ MIN_SNIPPET = 24
 MARKUP = re.compile(r"\{[^}]*\}`[^`]*`|\$[^$]*\$|`[^`]*`|\[[^]]*\]\([^)]*\)|[{}$`*\\<>&|#\[\]]|^\s*(?:-|\d+\.)\s")
 #: A glue role of the book's text: ``{glue:text}`key:.2f```, ``{glue:}`page.ipynb::key```.
 GLUE_ROLE = re.compile(r"\{glue(?::\w+)?\}`(?:[^`]*::)?([\w-]+)(?::([^`]*))?`")
+#: The shortest piece of a solution's text looked for on the other pages (shorter ones are common phrases).
+CROSS_PAGE_SNIPPET = 40
 #: Files of the output folder that are not text.
 BINARY = {".png", ".jpg", ".jpeg", ".gif", ".ico", ".woff", ".woff2", ".ttf", ".eot", ".otf", ".pdf", ".zip"}
 
@@ -75,13 +77,21 @@ def as_notebook(page: str, executed: dict) -> nbformat.NotebookNode:
     return nbformat.v4.new_notebook(cells=[nbformat.v4.new_markdown_cell(path.read_text())])
 
 
+#: Typographic quotes (MyST's smart quotes on the pages) as typed in the sources.
+QUOTES = str.maketrans({"\u2019": "'", "\u2018": "'", "\u201c": '"', "\u201d": '"'})
+#: HTML elements that separate words; the other tags (spans of highlighted code, emphasis) do not.
+BLOCK_TAG = re.compile(
+    r"</?(?:p|div|li|ul|ol|td|th|tr|table|thead|tbody|br|h\d|section|pre|summary|details|dt|dd)\b[^>]*>"
+)
+
+
 def normal(text: str) -> str:
-    return " ".join(text.split())
+    return " ".join(text.translate(QUOTES).split())
 
 
 def snippets(lines) -> list[str]:
-    """Pieces of a solution's lines that a page shows verbatim: the plain text between roles, math
-    and markup (and not a directive's options)."""
+    """Pieces of a solution's Markdown lines that a page shows verbatim: the plain text between roles,
+    math and markup (and not a directive's options). A code line is shown whole."""
     found = []
     for line in lines:
         if line.strip().startswith(":"):
@@ -129,18 +139,20 @@ def renderings(text: str, specs: set[str]) -> set[str]:
 
 
 def distinctive(text: str) -> bool:
-    """A rendered value found only where it is shown: a number with 3 significant digits or more, or a
-    phrase of two words or more (not a lone count, a flag or a short word)."""
+    """A rendered value found only where it is shown: a number with 4 significant digits or more (3 with a
+    decimal point), or a phrase of three words or more (not a count, a flag or a verdict)."""
     if re.fullmatch(r"[-+−]?[\d.,]+(e[-+]?\d+)?\s*%?", text):
-        return len(re.sub(r"\D", "", text.split("e")[0]).lstrip("0")) >= 3
-    return len(text) >= 8 and " " in text.strip()
+        digits = len(re.sub(r"\D", "", text.split("e")[0]).strip("0"))
+        return digits >= 4 or (digits >= 3 and "." in text)
+    return len(text.split()) >= 3
 
 
 def secrets(pages: dict[str, nbformat.NotebookNode]) -> list[Secret]:
     """Every solution's text, and the names and rendered values of the glue its cells compute."""
     formats, found = glue_formats(pages), []
+    # what any page shows outside its solutions is no solution's own text
+    shown = normal(" ".join(c.source for nb in pages.values() for c in exercises.student_notebook(nb).cells))
     for page, nb in pages.items():
-        shown = normal(" ".join(c.source for c in exercises.student_notebook(nb).cells))
         outside = {  # what the page glues outside its solutions shows anyway
             r
             for i, cell in enumerate(nb.cells)
@@ -149,8 +161,9 @@ def secrets(pages: dict[str, nbformat.NotebookNode]) -> list[Secret]:
             for r in renderings(text, formats.get(name, {""}))
         }
         for sol in exercises.solutions(nb):
-            code = [line for source in sol.code for line in source.splitlines()]
-            found += [Secret(page, sol.label, "text", s) for s in snippets([*sol.text, *code]) if s not in shown]
+            code = [normal(line) for source in sol.code for line in source.splitlines()]
+            pieces = snippets(sol.text) + [line for line in code if len(line) >= MIN_SNIPPET and " " in line]
+            found += [Secret(page, sol.label, "text", s) for s in pieces if s not in shown]
             for i in sol.cells:
                 for name, text in glued(nb.cells[i]).items():
                     found.append(Secret(page, sol.label, "glue name", name))
@@ -172,7 +185,8 @@ def folder_texts(folder: Path) -> dict[str, str]:
         except UnicodeDecodeError:
             continue
         if path.suffix == ".html":
-            raw = html.unescape(re.sub(r"<[^>]+>", " ", re.sub(r"<(script|style)\b.*?</\1>", " ", raw, flags=re.S)))
+            raw = re.sub(r"<(script|style)\b.*?</\1>", " ", raw, flags=re.S)
+            raw = html.unescape(re.sub(r"<[^>]+>", "", BLOCK_TAG.sub(" ", raw)))
         elif path.suffix == ".ipynb":
             nb = json.loads(raw)
             parts = ["".join(c.get("source", "")) for c in nb.get("cells", [])]
@@ -191,12 +205,29 @@ def _pattern(secret: Secret) -> re.Pattern:
     return re.compile(text)
 
 
+def _own(rel: str, page: str) -> bool:
+    """Whether the output file ``rel`` shows the source page ``page`` (the page, or its download)."""
+    stem = str(Path(page).with_suffix(""))
+    return rel == f"{stem}.html" or rel.startswith(f"_sources/{stem}.")
+
+
+def _searched(secret: Secret, rel: str) -> bool:
+    """Where a secret is looked for: a solution's text and a glue name everywhere (a long enough piece of
+    text on another page), a glued value on its own page (elsewhere the same number is a coincidence;
+    a page that cites the value cites its name)."""
+    if secret.kind == "glue value":
+        return _own(rel, secret.page)
+    return secret.kind == "glue name" or len(secret.text) >= CROSS_PAGE_SNIPPET or _own(rel, secret.page)
+
+
 def leaks(found: list[Secret], texts: dict[str, str]) -> list[str]:
     """Each secret found in the folder's files: "page, exercise: kind 'text' in file"."""
     out = []
     for secret in found:
         needle, pattern = normal(secret.text), _pattern(secret)
-        where = [rel for rel, text in texts.items() if needle in text and pattern.search(text)]
+        where = [
+            rel for rel, text in texts.items() if _searched(secret, rel) and needle in text and pattern.search(text)
+        ]
         out += [f"{secret.page}, {secret.label}: {secret.kind} {secret.text!r} in {rel}" for rel in where]
     return out
 
@@ -207,6 +238,7 @@ def student_book(book_builds) -> Path:
     out, code, log = book_builds.wait("student")
     assert code == 0, log[-5000:]
     assert not not_from_cache(log, book_builds.tree), "executed again instead of read from the book's cache"
+    print(f"\nthe student edition: {log.strip().splitlines()[-1]}")
     return out / "html"
 
 
@@ -243,11 +275,10 @@ def test_student_edition_shows_every_exercise_and_leaks_no_solution(student_book
 def test_the_search_finds_every_solution_in_the_full_book(built_book, pages):
     """The same search over the book with its solutions finds each one, on its own page; each check
     cell there says its solution passed."""
-    found = secrets(pages)
-    problems = []
+    found, problems = secrets(pages), []
+    texts = {rel: text for rel, text in folder_texts(built_book).items() if rel.endswith(".html")}
     for page, nb in pages.items():
-        texts = folder_texts(built_book / Path(page).parent)
-        own = {k: v for k, v in texts.items() if k == Path(page).with_suffix(".html").name}
+        own = {rel: text for rel, text in texts.items() if _own(rel, page)}
         for sol in exercises.solutions(nb):
             mine = [s for s in found if s.page == page and s.label == sol.label and s.kind == "text"]
             if not mine:
