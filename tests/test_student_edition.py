@@ -266,6 +266,7 @@ def test_student_edition_shows_every_exercise_and_leaks_no_solution(student_book
     for path in sorted(student_book.rglob("*.ipynb")):  # the downloads
         sols = exercises.solutions(nbformat.read(path, as_version=4))
         problems += [f"{path.relative_to(student_book)}: serves the solution of {s.label}" for s in sols]
+    problems += [f"{p}: otter's log in the edition" for p in texts if Path(p).name == ".OTTER_LOG"]
     problems += leaks(secrets(pages), texts)
     print(f"\nexercises per page in the student edition: {counts}; {len(texts)} files searched")
     assert sum(counts.values()) >= 20, counts
@@ -289,4 +290,5 @@ def test_the_search_finds_every_solution_in_the_full_book(built_book, pages):
         for label in exercises.checked_labels(nb):
             if not re.search(rf"{re.escape(label)}(</pre></strong>)? passed", built):
                 problems.append(f"{page}, {label}: the check does not say passed in the full book")
+    problems += [f"{p}: otter's log in the book" for p in built_book.rglob(".OTTER_LOG")]
     assert not problems, "\n".join(problems)

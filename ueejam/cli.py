@@ -185,7 +185,7 @@ def cmd_homework(args) -> int:
     out = Path(args.out)
     zip_path = make_assignment([Path(p) for p in args.notebooks], out, args.requirements)
     print(f"wrote {out / 'student'} (the student notebooks) and {zip_path} (the autograder)")
-    print(f"grade a submission: otter run -a {zip_path} SUBMISSION.ipynb")
+    print(f"grade a submission: mkdir -p results && otter run -a {zip_path} -o results SUBMISSION.ipynb")
     return 0
 
 

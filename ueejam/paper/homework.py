@@ -9,15 +9,14 @@
   hidden cases included;
 - ``hw/autograder.zip``: otter's autograder of those checks (``otter generate``).
 
-A submission is graded against the zip by ``otter run -a hw/autograder.zip submission.ipynb``
-(or :func:`grade`), in the current environment, without Docker: otter runs the notebook,
+A submission is graded against the zip by ``otter run -a hw/autograder.zip -o DIR
+submission.ipynb`` (or :func:`grade`), in the current environment, without Docker: otter runs the notebook,
 each ``grader.check(label)`` then runs every case of that check, hidden ones included,
 and the score is the share of cases passed, times the check's points.
 """
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import nbformat
@@ -62,25 +61,30 @@ def make_assignment(notebooks: list[Path], out: Path, requirements: Path | None 
         nbformat.write(assignment_notebook(nb), out / "student" / Path(path).name)
     tests = exercises.write_checks(out / "autograder" / "tests", labels, public=False)
     zip_path = (out / "autograder.zip").resolve()
-    here = Path.cwd()
-    os.chdir(out / "autograder")  # otter generate looks for its optional files in the working directory
-    try:
-        otter_generate(
-            tests_dir=str(tests.resolve()),
-            output_path=str(zip_path),
-            no_config=True,
-            no_environment=True,
-            requirements=None if requirements is None else str(Path(here, requirements).resolve()),
-            no_requirements=requirements is None,
-        )
-    finally:
-        os.chdir(here)
+    otter_generate(  # with every optional file named or refused: otter looks in no working directory
+        tests_dir=str(tests.resolve()),
+        output_path=str(zip_path),
+        no_config=True,
+        no_environment=True,
+        requirements=None if requirements is None else str(Path(requirements).resolve()),
+        no_requirements=requirements is None,
+    )
     return zip_path
 
 
 def grade(submission: Path, autograder: Path) -> dict[str, tuple[float, float]]:
-    """Grade one submitted notebook with the autograder zip: exercise label -> (score, points)."""
-    from otter.api import grade_submission
+    """Grade one submitted notebook with the autograder zip (``otter run``, in a process of its own: otter
+    changes the working directory while it grades): exercise label -> (score, points)."""
+    import json
+    import subprocess
+    import sys
+    import tempfile
 
-    results = grade_submission(str(submission), str(autograder), quiet=True)
-    return {label: (float(r["score"]), float(r["possible"])) for label, r in results.to_dict().items()}
+    with tempfile.TemporaryDirectory(prefix="ueejam-grade-") as out:
+        cmd = [sys.executable, "-m", "otter", "run", "-a", str(Path(autograder).resolve()), "-o", out]
+        res = subprocess.run([*cmd, str(Path(submission).resolve())], capture_output=True, text=True, cwd=out)
+        results = Path(out) / "results.json"
+        if res.returncode != 0 or not results.is_file():
+            raise RuntimeError(f"otter run failed on {submission} (exit {res.returncode}): {res.stderr[-2000:]}")
+        tests = json.loads(results.read_text())["tests"]
+    return {t["name"]: (float(t["score"]), float(t["max_score"])) for t in tests if "max_score" in t}
