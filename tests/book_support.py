@@ -73,11 +73,10 @@ class Build:
     """One ``jupyter-book build`` of a tree, run in the background; :meth:`result` waits for it."""
 
     def __init__(self, tree: Path, out: Path, args: list[str], student: bool = False):
-        self.ended: float | None = None
         env = {k: v for k, v in os.environ.items() if k != "UEEJAM_STUDENT_EDITION"}
         if student:
             env["UEEJAM_STUDENT_EDITION"] = "1"
-        self.out, self.log_path, self.started = out, out.with_suffix(".log"), time.monotonic()
+        self.out, self.log_path, self.started = out, out.with_suffix(".log"), time.time()
         out.mkdir(parents=True, exist_ok=True)
         with self.log_path.open("w") as log:
             self.process = subprocess.Popen(
@@ -88,11 +87,11 @@ class Build:
             )
 
     def result(self) -> tuple[int, str]:
-        """(return code, log) once the build has ended; the log ends with the build's wall time."""
+        """(return code, log) once the build has ended; the log ends with the build's wall time (to its
+        log's last line, not to this call)."""
         code = self.process.wait()
-        if self.ended is None:
-            self.ended = time.monotonic()
-        return code, self.log_path.read_text() + f"\nbuilt in {self.ended - self.started:.0f} s\n"
+        took = self.log_path.stat().st_mtime - self.started
+        return code, self.log_path.read_text() + f"\nbuilt in {took:.0f} s\n"
 
     def stop(self) -> None:
         if self.process.poll() is None:
