@@ -1,8 +1,8 @@
 """The exercises' checks (ueejam/paper/exercises.py, ueejam/paper/checks/) and the removal of solutions.
 
 Every check belongs to an exercise of a notebook, which runs it in a cell tagged ``check``
-after the exercise's solution and outside it; every check has public cases (the student's)
-and hidden ones (the homework's). Roadmap's checks pass the page's solutions and reject
+after the exercise's solution and outside it; every check has public cases (the student's),
+and may have hidden ones (the homework's autograder adds them). Roadmap's checks pass the page's solutions and reject
 the wrong answers a student would write. The solutions come out of a page whole: gated
 ones with their code cells, directives, and the check cells' outputs.
 """
@@ -45,7 +45,8 @@ def test_every_check_is_run_by_its_page_after_its_solution_and_outside_it():
     assert set(exercises.check_labels()) == set(checked), "a check that no page runs"
     for label in exercises.check_labels():
         cases = exercises.load_check(label)["suites"][0]["cases"]
-        assert any(c["hidden"] is False for c in cases) and any(c["hidden"] is True for c in cases), label
+        assert all(isinstance(c.get("hidden"), bool) for c in cases), f"{label}: a case without its hidden flag"
+        assert any(c["hidden"] is False for c in cases), f"{label}: no public case for the student"
         assert all(c["hidden"] is False for c in exercises.public_check(label)["suites"][0]["cases"])
 
 
