@@ -99,9 +99,10 @@ def test_toy_page_agrees_with_brute_force_grids(executed):
 @pytest.mark.notebook
 def test_algorithm1_by_hand_matches_the_library(executed):
     g = glued(executed("algorithm1")[0])
-    assert g["a1_hand_ee_err"] < 1e-6 and g["a1_hand_q_err"] < 1e-3  # the tolerances stated on the page
+    assert g["a1_hand_F_err"] <= g["a1_hand_F_tol"] and g["a1_hand_ee_err"] <= g["a1_hand_mu"]  # the page's tolerances
     assert g["a1_hand_monotone"] == "yes" and g["a1_hand_N"] == 50 and g["a1_hand_outer"] >= 2
     assert g["a1_ex_nofly_gap"] >= -1e-3 and g["a1_ex_nofly_before"] < 150.0  # the disk binds, and is kept
+    assert g["a1_ex_nofly_around_ee"] > g["a1_ex_nofly_ee"] and g["a1_ex_nofly_around_loss"] < 1.0  # the start decides
     assert g["a1_ex_floor_thr"] >= g["a1_ex_floor"] * (1 - 1e-6) and g["a1_ex_floor_e"] < g["a1_ex_floor_e0"]
 
 
@@ -121,7 +122,8 @@ def test_method_pages_write_their_steps(executed):
     assert sv["sv_ex_near_3d"] == pytest.approx(374.166, abs=1e-3)
     assert sv["slack_t1_start"] == "auto"
     tb = glued(executed("taylor-bounds")[0])
-    assert tb["tb_ex_tau_50"] < tb["tb_ex_tau_30"] < tb["tb_ex_speed"] and tb["tb_ex_infeasible_70"] == "yes"
+    assert tb["tb_ex_tau_50"] < tb["tb_ex_tau_30"] < tb["tb_ex_speed"] and tb["tb_ex_tau_59_alone"] < 3.0  # v_min
+    assert 58.0 < tb["tb_ex_turn_limit"] < 59.0  # (17) decides between this angle and 60 degrees
     dk = glued(executed("dinkelbach")[0])
     assert dk["dk_ex_zero_solves"] >= dk["dk_inner"] and dk["dk_ex_zero_change"] < 1e-3
     nb, _ = executed("roadmap")

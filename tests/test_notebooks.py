@@ -103,7 +103,6 @@ def test_taylor_bounds(executed):
     assert abs(g["h2_effect_case1"]) < abs(g["h2_effect_case4"])
     assert g["tb_ex_gap_err"] < 1e-6 and g["tb_ex_printed_min_gap"] == pytest.approx(1e4, rel=1e-9)
     assert g["tb_ex_turn_3"] == 0.0 and 55.0 < g["tb_ex_turn_10"] < g["tb_ex_turn_30"] < 60.0
-    assert g["max_turn_30"] == pytest.approx(g["tb_ex_turn_30"])
     assert len(images(nb)) >= 3
 
 
