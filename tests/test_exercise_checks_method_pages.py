@@ -31,9 +31,9 @@ CHECKED = {
     "slack-variables": ("sv-ex-13",),
     "taylor-bounds": ("tb-ex-gap", "tb-ex-turn", "tb-ex-speed"),
     "dinkelbach": ("dk-ex-eta", "dk-ex-zero"),
-    "algorithm1": ("a1-ex-complexity", "a1-ex-nofly", "a1-ex-floor"),
+    "algorithm1": ("a1-ex-complexity", "a1-ex-case", "a1-ex-start", "a1-ex-nofly", "a1-ex-floor"),
     "beyond-algorithm1": ("by-ex-merged",),
-    "system-model": ("sm-ex-30", "sm-ex-dt", "sm-ex-case"),
+    "system-model": ("sm-ex-30", "sm-ex-range", "sm-ex-dt", "sm-ex-case"),
 }
 
 
@@ -190,6 +190,21 @@ def test_a1_complexity(a1):
     assert not passes("a1-ex-complexity", dict(ns, n_variables=lambda N, M: (6 + M) * N))  # the slacks forgotten
 
 
+def test_a1_case_and_start(a1):
+    s = ueejam.paper_case(1, dt=5.0)  # T = 150 s and case 2's 200 s in whole slots
+    sol = ueejam.solve(s, "max-ee", strategy="algorithm1", start="straight", guarantee=False, mu=1e-3, eta=10.0)
+    base = dict(a1, s=s, sol=sol, other_start="over-source", glue_all=lambda *a, **k: None)
+    ns = run_cells("algorithm1", base, "case2 = ueejam.solve(s2,", "from_other = ueejam.solve(s,")
+    assert passes("a1-ex-case", ns) and passes("a1-ex-start", ns)
+    default = ueejam.solve(ns["s2"], "max-ee", start="straight", guarantee=False)  # the default strategy, not Alg. 1
+    assert len(default.history) != ns["outer_2"]
+    assert not passes("a1-ex-case", dict(ns, outer_2=len(default.history)))
+    assert not passes("a1-ex-case", dict(ns, turns_2=ns["turns_here"]))  # case 1's turns
+    assert not passes(
+        "a1-ex-start", dict(ns, ee_other=a1["lib"].metrics.table1_energy_efficiency)
+    )  # the straight start
+
+
 def test_a1_nofly(a1):
     ns = run_cells("algorithm1", dict(a1), 'def sca_with_disk(q, v, a, steps=30):\n    """SCA with the disk, one')
     assert passes("a1-ex-nofly", ns)
@@ -261,12 +276,15 @@ def test_sm_checks():
         ns,
         "speeds = np.linspace(s.v_min, s.v_max, 2000)",
         "v_star = v_power =",
+        "v_range = (s.c2 / s.c1) ** 0.25",
         "by_dt = {}",
         "s4 = ueejam.paper_case(exercise_case)\nsinr4",
     )
-    for label in ("sm-ex-30", "sm-ex-dt", "sm-ex-case"):
+    for label in ("sm-ex-30", "sm-ex-range", "sm-ex-dt", "sm-ex-case"):
         assert passes(label, ns), label
     assert not passes("sm-ex-30", dict(ns, v_star=(ns["s"].c2 / ns["s"].c1) ** 0.25))  # the range speed
+    assert not passes("sm-ex-range", dict(ns, v_range=ns["v_star"]))  # the speed of least power
+    assert not passes("sm-ex-range", dict(ns, v_range=39.5))  # the rounded value
     assert not passes("sm-ex-dt", dict(ns, ratio_table1=1 / ns["ratio_table1"]))  # 1 s over 0.5 s
     assert not passes("sm-ex-case", dict(ns, sinr_drop_db=-ns["sinr_drop_db"]))
     assert not passes("sm-ex-case", dict(ns, worst_jammer=ns["worst_jammer"] - 1))  # numbered from 0
