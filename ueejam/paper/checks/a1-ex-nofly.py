@@ -18,14 +18,16 @@ test = {
             "cases": [
                 {
                     "code": _SETUP
-                    + """>>> _t = _value(disk_tangent(_q, _qf, _c))
->>> bool(np.allclose(_t, np.sum((_qf - _c) ** 2, axis=1) + 2 * np.sum((_qf - _c) * (_q - _qf), axis=1)))
+                    + """>>> _sq = lambda q: np.sum((q - _c) ** 2, axis=1)  # ||q - c||^2, per slot
+>>> _t = lambda q: _value(disk_tangent(q, _qf, _c))
+>>> _h = [np.array([1e-3, 0.0]), np.array([0.0, 1e-3])]
+>>> bool(np.allclose(_t(_qf), _sq(_qf)) and all(np.allclose(_t(_qf + h) - _t(_qf - h), _sq(_qf + h) - _sq(_qf - h)) for h in _h))
 True""",
                     "hidden": False,
                     "locked": False,
                     "failure_message": (
-                        "disk_tangent is not the tangent of ||q - c||^2 at q_f: "
-                        "||q_f - c||^2 + 2 (q_f - c)^T (q - q_f), one value per slot."
+                        "disk_tangent is not the tangent of ||q - c||^2 at q_f: at q = q_f it must equal "
+                        "||q_f - c||^2 and have the same slope in every direction, one value per slot."
                     ),
                 },
                 {

@@ -1,9 +1,11 @@
 # ruff: noqa: E501  (a doctest line of a check is one prompt: breaking it would change the test)
 OK_FORMAT = True
 
-# the answer for v_f = (12, 4) m/s and v_min = 3 m/s: V^l = |v_f|^2 (2 cos(angle) - 1)
+# the reference for v_f = (12, 4) m/s and v_min = 3 m/s: V^l from the library's tangent
 _SETUP = """>>> import numpy as np
->>> _V_l = lambda angle: 160.0 * (2 * np.cos(np.radians(angle)) - 1)
+>>> from ueejam.bounds import speed_sq_lower_bound
+>>> _turn = lambda a: np.array([[np.cos(np.radians(a)), -np.sin(np.radians(a))], [np.sin(np.radians(a)), np.cos(np.radians(a))]])
+>>> _V_l = lambda a: float(speed_sq_lower_bound((_turn(a) @ np.array([12.0, 4.0]))[None, :], np.array([[12.0, 4.0]]))[0])
 >>> _close = lambda a, b: (a is None and b is None) or (a is not None and b is not None and bool(abs(a - b) < 1e-5))
 """
 
@@ -46,7 +48,7 @@ True""",
                 },
                 {
                     "code": _SETUP
-                    + """>>> [_close(largest_tau(a), float(np.sqrt(_V_l(a))) if _V_l(a) >= 9 else None) for a in (10, 45, 58, 58.5, 59.5)]
+                    + """>>> [_close(largest_tau(a), float(np.sqrt(_V_l(a))) if _V_l(a) >= s.v_min**2 else None) for a in (10, 45, 58, 58.5, 59.5)]
 [True, True, True, True, True]""",
                     "hidden": True,
                     "locked": False,

@@ -1,13 +1,11 @@
 # ruff: noqa: E501  (a doctest line of a check is one prompt: breaking it would change the test)
 OK_FORMAT = True
 
-# a step of SCA with 3x^2 linearised: the maximiser of -x^4 + 0.3x - x^2 + 3x_f^2 + 6x_f(x - x_f),
-# the real root of -4x^3 - 2x + 0.3 + 6x_f = 0 (unique: the left side decreases), clipped to [-2, 2];
-# to 1e-4, the accuracy of cvxpy's default solve of the surrogate
+# a step of SCA: the surrogate is f minus the gap between the convex piece and its tangent, 3 (x - x_f)^2 here;
+# its maximiser on a grid of [-2, 2] (spacing 1e-5), to 1e-4, the accuracy of cvxpy's default solve
 _SETUP = """>>> import numpy as np
->>> def _step(x_f):
-...     r = np.roots([-4.0, 0.0, -2.0, 0.3 + 6 * x_f])
-...     return float(np.clip(r[np.argmin(abs(r.imag))].real, -2, 2))
+>>> _grid = np.linspace(-2, 2, 400001)
+>>> _step = lambda x_f: float(_grid[np.argmax(f(_grid) - 3 * (_grid - x_f) ** 2)])
 """
 
 test = {
