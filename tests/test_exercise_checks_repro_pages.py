@@ -8,7 +8,6 @@ check would re-solve), and the student's answer. No notebook runs.
 from __future__ import annotations
 
 import numpy as np
-import pytest
 
 import ueejam
 from ueejam.paper import exercises
@@ -50,3 +49,18 @@ def test_f1_ex_line():
     R = rate(s1, line.q)
     right = {"answer_f1_lo_x": line.q[np.argmin(R), 0], "answer_f1_hi_x": line.q[np.argmax(R), 0]}
     assert_right_and_wrong("f1-ex-line", {}, right, {"answer_f1_lo_x": 500.0}, {"answer_f1_hi_x": 0.0})
+
+
+def test_los_ex_footnote():
+    from ueejam import channel
+
+    e = channel.CHANNELS["al-hourani-suburban"]
+    theta = e.a - np.log((1 / 0.95 - 1) / e.a) / e.b
+    r95 = 100.0 / np.tan(np.radians(theta))
+    assert_right_and_wrong(
+        "los-ex-footnote",
+        {},
+        {"answer_los_r95": r95},
+        {"answer_los_r95": 100.0 * np.tan(np.radians(theta))},  # H tan(theta): the height's formula upside down
+        {"answer_los_r95": 100.0 / np.tan(theta)},  # theta taken in radians
+    )
