@@ -8,6 +8,7 @@ check would re-solve), and the student's answer. No notebook runs.
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 import ueejam
 from ueejam.paper import exercises
@@ -63,4 +64,67 @@ def test_los_ex_footnote():
         {"answer_los_r95": r95},
         {"answer_los_r95": 100.0 * np.tan(np.radians(theta))},  # H tan(theta): the height's formula upside down
         {"answer_los_r95": 100.0 / np.tan(theta)},  # theta taken in radians
+    )
+
+
+def test_f23_ex_legs():
+    s1 = ueejam.paper_case(1)
+    gap = np.hypot(*np.subtract(s1.source, s1.start)) - 100.0
+    right = {"answer_f23_legs": gap / (s1.v_max + s1.a_max * s1.dt / 2)}
+    # the distance over v_max alone, the bound the page used to give
+    assert_right_and_wrong("f23-ex-legs", {}, right, {"answer_f23_legs": gap / s1.v_max})
+
+
+def test_f23_ex_T(tmp_path):
+    from ueejam.analysis import describe
+    from ueejam.cache import ResultCache
+
+    cache = ResultCache(tmp_path)
+    s = ueejam.paper_case(1, T=250.0, dt=2.0)
+    sol = cache.solve(s, "max-throughput")
+    solved = describe(s, sol.q, sol.v)["time_near_s"]
+    page = {"cache": cache, "values": {"thr_arrive_1": 14.0, "thr_leave_gap_1": 14.0}}  # the page's legs
+    right = {"answer_f23_T_predicted": 222.0, "answer_f23_T_solved": solved}
+    assert_right_and_wrong(
+        "f23-ex-T",
+        page,
+        right,
+        {"answer_f23_T_predicted": 250.0 - 14.0},  # one leg left out
+        {"answer_f23_T_solved": solved + 2.0},
+    )
+
+
+@pytest.fixture(scope="module")
+def coarse_max_ee(tmp_path_factory):
+    """Max-EE designs of Table I's cases 3 and 4 on 4 s slots, as the page's `solutions` (by algorithm, case)."""
+    from ueejam.cache import ResultCache
+
+    cache = ResultCache(tmp_path_factory.mktemp("cache"))
+    return {("max-ee", k): cache.solve(ueejam.paper_case(k, dt=4.0), "max-ee") for k in (3, 4)}
+
+
+def test_f4_ex_swap(coarse_max_ee):
+    d3, d4 = coarse_max_ee[("max-ee", 3)], coarse_max_ee[("max-ee", 4)]
+    ee_3_in_4 = ueejam.evaluate(d4.scenario, d3.q, d3.v, d3.a).table1_energy_efficiency
+    share = 100 * ee_3_in_4 / d4.metrics.table1_energy_efficiency
+    ee_3_in_3 = d3.metrics.table1_energy_efficiency  # case 3's design in its own case
+    assert_right_and_wrong(
+        "f4-ex-swap",
+        {"solutions": coarse_max_ee},
+        {"answer_f4_share": share},
+        {"answer_f4_share": 100 * ee_3_in_3 / d4.metrics.table1_energy_efficiency},
+        {"answer_f4_share": share / 100},
+    )
+
+
+def test_f4_ex_third(coarse_max_ee):
+    d3, d4 = coarse_max_ee[("max-ee", 3)], coarse_max_ee[("max-ee", 4)]
+    ee_4_in_3 = ueejam.evaluate(d3.scenario, d4.q, d4.v, d4.a).table1_energy_efficiency
+    cost = 100 * (1 - d4.metrics.table1_energy_efficiency / ee_4_in_3)
+    assert_right_and_wrong(
+        "f4-ex-third",
+        {"solutions": coarse_max_ee},
+        {"answer_f4_cost": cost},
+        {"answer_f4_cost": 100 * (ee_4_in_3 / d4.metrics.table1_energy_efficiency - 1)},  # relative to the wrong EE
+        {"answer_f4_cost": 100 * (1 - d4.metrics.table1_energy_efficiency / d3.metrics.table1_energy_efficiency)},
     )
