@@ -128,3 +128,71 @@ def test_f4_ex_third(coarse_max_ee):
         {"answer_f4_cost": 100 * (ee_4_in_3 / d4.metrics.table1_energy_efficiency - 1)},  # relative to the wrong EE
         {"answer_f4_cost": 100 * (1 - d4.metrics.table1_energy_efficiency / d3.metrics.table1_energy_efficiency)},
     )
+
+
+def test_t1_ex_start():
+    starts = {("max-ee", 1): "loiter-ccw", ("max-ee", 2): "straight", ("max-ee", 3): "straight"}
+    starts |= {("max-ee", 4): "over-source", ("max-throughput", 1): "straight", ("max-ee-no-jamming", 1): "straight"}
+    rows = [{"algorithm": a, "case": k, "start": st} for (a, k), st in starts.items()]
+    assert_right_and_wrong(
+        "t1-ex-start",
+        {"rows": rows},
+        {"answer_t1_straight": 2},
+        {"answer_t1_straight": 4},  # every run started from the straight line counted, the benchmarks' too
+        {"answer_t1_straight": 2.5},
+    )
+
+
+def test_t1_ex_mu(tmp_path):
+    from ueejam.cache import ResultCache
+
+    cache = ResultCache(tmp_path)
+    s = ueejam.paper_case(1, dt=2.0)
+    loose, tight = (cache.solve(s, "max-ee", mu=mu).metrics.table1_energy_efficiency for mu in (1e-3, 1e-4))
+    rise = 100 * (tight / loose - 1)
+    assert_right_and_wrong(
+        "t1-ex-mu",
+        {"cache": cache},
+        {"answer_t1_mu_rise": rise},
+        {"answer_t1_mu_rise": rise / 100},  # a fraction, not %
+        {"answer_t1_mu_rise": 100 * (loose / tight - 1)},  # the wrong way round
+    )
+
+
+def test_f5_ex_pm(tmp_path, monkeypatch):
+    from ueejam.cache import ResultCache
+
+    monkeypatch.setenv("UEEJAM_CACHE_DIR", str(tmp_path))  # the check's own ResultCache()
+    cache, seed = ResultCache(), 2021
+    drop = {}
+    for alg in ("max-ee", "max-ee-no-jamming"):
+        drop[alg] = []
+        for M in (1, 3):
+            s = ueejam.Scenario(T=100.0, dt=2.0, jammers=ueejam.random_jammers(M, np.random.default_rng((seed, M, 0))))
+            ee = [cache.solve(s.replace(P_m=f * s.P_m), alg).metrics.table1_energy_efficiency for f in (1, 2)]
+            drop[alg].append(100 * (1 - ee[1] / ee[0]))
+    right = {"answer_f5_pm": drop}
+    assert_right_and_wrong(
+        "f5-ex-pm",
+        {"seed": seed},
+        right,
+        {"answer_f5_pm": {alg: [50.0, 50.0] for alg in drop}},  # "halves": the guess, not the computation
+        {"answer_f5_pm": {"max-ee": drop["max-ee"], "max-ee-no-jamming": [..., ...]}},
+    )
+
+
+def test_f5_ex_spread():
+    x = np.array([1.0, 2.0, 3.0])
+    stats = {
+        ("a", "max-ee"): (x, np.array([6.0, 5.0, 4.0]), np.array([0.3, 0.4, 0.6])),
+        ("a", "max-ee-no-jamming"): (x, np.array([5.0, 4.0, 3.0]), np.array([0.3, 0.4, 0.9])),
+        ("a", "max-throughput"): (x, np.array([1.5, 1.2, 1.0]), np.array([0.1, 0.1, 0.1])),
+    }
+    right = {"answer_f5_spread": {"max-ee": 15.0, "max-ee-no-jamming": 30.0, "max-throughput": 10.0}}
+    assert_right_and_wrong(
+        "f5-ex-spread",
+        {"stats": stats},
+        right,
+        {"answer_f5_spread": {"max-ee": 0.15, "max-ee-no-jamming": 0.30, "max-throughput": 0.10}},  # not in %
+        {"answer_f5_spread": {"max-ee": 7.5, "max-ee-no-jamming": 10.0, "max-throughput": 100 / 15}},  # M = 1
+    )

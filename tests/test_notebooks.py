@@ -230,7 +230,8 @@ def test_figure5_and_its_claims(executed):
     assert len(rows) == g["f5_runs"] and {r["status"] for r in rows} == {"optimal"}
     changed = [r for r in rows if r["algorithm"] == "max-ee" and r["guarantee_changed"] == "True"]
     assert len(changed) == g["f5_guarantee_changed"]
-    assert g["f5_ex_same"] == "the same"  # panel a at M = 1 and panel b at T = T_a are the same runs
+    # panel a at M = 1 and panel b at T = T_a are the same runs, counted once
+    assert g["f5_repeated"] == g["f5_draws"] * 3 and g["f5_distinct"] == g["f5_runs"] - g["f5_repeated"]
     assert g["f5_ex_pm_ee_drop_1"] > 0 and g["f5_ex_pm_nj_drop_1"] > 0  # twice the jamming power costs EE
 
 
