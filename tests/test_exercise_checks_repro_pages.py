@@ -196,3 +196,65 @@ def test_f5_ex_spread():
         {"answer_f5_spread": {"max-ee": 0.15, "max-ee-no-jamming": 0.30, "max-throughput": 0.10}},  # not in %
         {"answer_f5_spread": {"max-ee": 7.5, "max-ee-no-jamming": 10.0, "max-throughput": 100 / 15}},  # M = 1
     )
+
+
+def test_lo_ex_rank():
+    ee0, ee = [1.0, 2.0, 3.0, 4.0], [1.5, 1.0, 3.5, 3.6]  # pairs (0, 1) and nothing else swap
+    table = [{"start": f"s{i}", "ee0": a, "ee": b} for i, (a, b) in enumerate(zip(ee0, ee))]
+    assert_right_and_wrong(
+        "lo-ex-rank",
+        {"table": table},
+        {"answer_lo_swapped": 1},
+        {"answer_lo_swapped": 5},  # the pairs that keep their order
+        {"answer_lo_swapped": 2},  # each pair counted both ways
+    )
+
+
+def page_function(page: str, name: str):
+    """The function `name` defined in a code cell of notebook `page`, compiled alone (the cell is not run)."""
+    import ast
+
+    import nbformat
+    from notebook_support import NOTEBOOKS
+
+    for cell in nbformat.read(NOTEBOOKS / f"{page}.ipynb", as_version=4).cells:
+        if cell.cell_type == "code" and f"def {name}(" in cell.source:
+            tree = ast.parse(cell.source)
+            node = next(n for n in tree.body if isinstance(n, ast.FunctionDef) and n.name == name)
+            namespace = {}
+            exec(compile(ast.Module([node], []), page, "exec"), cell_globals(cell.source), namespace)
+            return namespace[name]
+    raise LookupError(f"{page} defines no {name}")
+
+
+def cell_globals(source: str) -> dict:
+    """The imports of a cell, run: what its functions need."""
+    import ast
+
+    tree = ast.parse(source)
+    imports = [n for n in tree.body if isinstance(n, ast.Import | ast.ImportFrom)]
+    namespace: dict = {}
+    exec(compile(ast.Module(imports, []), "imports", "exec"), namespace)
+    return namespace
+
+
+def test_lo_ex_seed(tmp_path):
+    from ueejam.cache import ResultCache
+
+    random_start = page_function("local-optima", "random_start")
+    options = dict(strategy="merged", guarantee=False)
+    cache = ResultCache(tmp_path)
+    page = {"random_start": random_start, "case": 1, "seed": 7, "waypoints": 4, "OPTIONS": options, "cache": cache}
+    s2 = ueejam.paper_case(2, dt=2.0)
+    ee = [
+        ueejam.solve(s2, "max-ee", start=random_start(s2, k, 4), **options).metrics.table1_energy_efficiency
+        for k in (7, 8)
+    ]
+    gap = 100 * abs(ee[1] / ee[0] - 1)
+    assert_right_and_wrong(
+        "lo-ex-seed",
+        page,
+        {"answer_lo_seed_gap": gap},
+        {"answer_lo_seed_gap": gap / 100},  # a fraction, not %
+        {"answer_lo_seed_gap": 100 * abs(ee[0] / ee[1] - 1)},  # relative to the other seed
+    )
