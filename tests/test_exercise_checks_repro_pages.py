@@ -258,3 +258,83 @@ def test_lo_ex_seed(tmp_path):
         {"answer_lo_seed_gap": gap / 100},  # a fraction, not %
         {"answer_lo_seed_gap": 100 * abs(ee[0] / ee[1] - 1)},  # relative to the other seed
     )
+
+
+def test_rb_ex_convex():
+    def my_f(p, q_m, r):
+        return np.maximum(np.linalg.norm(p - q_m, axis=-1) - r, 0.0) ** 2
+
+    def no_positive_part(p, q_m, r):  # (||p - q_m|| - r)^2: not 0 inside the disk
+        return (np.linalg.norm(p - q_m, axis=-1) - r) ** 2
+
+    assert_right_and_wrong(
+        "rb-ex-convex",
+        {},
+        {"my_f": my_f, "answer_rb_violation": 0.0},
+        {"my_f": no_positive_part},
+        {"answer_rb_violation": 12.5},
+    )
+
+
+@pytest.fixture(scope="module")
+def robust_page(tmp_path_factory):
+    """The robust page's names the checks read, on 4 s slots."""
+    from ueejam.cache import ResultCache
+
+    cache = ResultCache(tmp_path_factory.mktemp("cache"))
+    base = ueejam.paper_case(3, dt=4.0)
+    s_mc = base.replace(jammer_radius=100.0)
+    page = dict(base=base, mc_radius=100.0, s_mc=s_mc, robust_mc=cache.solve(s_mc, "max-ee"), cache=cache)
+    return page | dict(exercise_case=4, exercise_dt=4.0, exercise_mu=1e-4)
+
+
+def price_gain(scenario, cache, **kw):
+    """Price and worst-case gain (%) of the robust design against the one for the listed positions."""
+    rob, pap = cache.solve(scenario, "max-ee", **kw), cache.solve(scenario, "max-ee", robust=False, **kw)
+    worst = [ueejam.evaluate_worst_case(scenario, x.q, x.v, x.a).table1_energy_efficiency for x in (rob, pap)]
+    return (
+        100 * (1 - rob.metrics.table1_energy_efficiency / pap.metrics.table1_energy_efficiency),
+        100 * (worst[0] / worst[1] - 1),
+    )
+
+
+def test_rb_ex_static(robust_page):
+    from ueejam.robust import placement_efficiency, sample_placements
+
+    p = robust_page
+    t = np.linspace(0, 2 * np.pi, 73)[:-1]
+    ring = 100.0 * np.column_stack([np.cos(t), np.sin(t)])
+    idx = np.stack(np.meshgrid(np.arange(72), np.arange(72), indexing="ij"), axis=-1).reshape(-1, 2)
+    sol = p["robust_mc"]
+    ee = placement_efficiency(p["s_mc"], sol.q, sol.v, sol.a, p["base"].jammer_array[None] + ring[idx])
+    sampled = placement_efficiency(p["s_mc"], sol.q, sol.v, sol.a, sample_placements(p["s_mc"], 200, 1)).min()
+    worst = ueejam.evaluate_worst_case(p["s_mc"], sol.q, sol.v, sol.a).table1_energy_efficiency
+    assert_right_and_wrong(
+        "rb-ex-static", p, {"answer_rb_static": ee.min()}, {"answer_rb_static": sampled}, {"answer_rb_static": worst}
+    )
+
+
+def test_rb_ex_case4(robust_page):
+    p = robust_page
+    price, gain = price_gain(ueejam.paper_case(4, dt=4.0, jammer_radius=100.0), p["cache"])
+    assert_right_and_wrong(
+        "rb-ex-case4",
+        p,
+        {"answer_rb_case4": {"price": price, "gain": gain}},
+        {"answer_rb_case4": {"price": gain, "gain": price}},  # swapped
+        {"answer_rb_case4": {"price": price, "gain": ...}},
+    )
+
+
+def test_rb_ex_mu(robust_page):
+    p = robust_page
+    s = p["base"].replace(jammer_radius=100.0)
+    loose, tight = price_gain(s, p["cache"]), price_gain(s, p["cache"], mu=1e-4)
+    right = {"answer_rb_mu": {"price": [loose[0], tight[0]], "gain": [loose[1], tight[1]]}}
+    assert_right_and_wrong(
+        "rb-ex-mu",
+        p,
+        right,
+        {"answer_rb_mu": {"price": [tight[0], loose[0]], "gain": [tight[1], loose[1]]}},  # the thresholds swapped
+        {"answer_rb_mu": {"price": [loose[0], tight[0]]}},
+    )
