@@ -338,3 +338,35 @@ def test_rb_ex_mu(robust_page):
         {"answer_rb_mu": {"price": [tight[0], loose[0]], "gain": [tight[1], loose[1]]}},  # the thresholds swapped
         {"answer_rb_mu": {"price": [loose[0], tight[0]]}},
     )
+
+
+def test_rw_ex_bound():
+    def my_bound(y, v, y_f, v_f, v0):
+        return y_f**2 + 2 * y_f * (y - y_f) + (v_f @ v_f + 2 * v_f @ (v - v_f)) / v0**2
+
+    def numpy_only(y, v, y_f, v_f, v0):  # right for numbers, but np.dot does not build a cvxpy expression
+        return y_f**2 + 2 * y_f * (y - y_f) + (np.dot(v_f, v_f) + 2 * np.dot(v_f, np.asarray(v) - v_f)) / v0**2
+
+    def no_velocity_term(y, v, y_f, v_f, v0):
+        return y_f**2 + 2 * y_f * (y - y_f) + (v_f @ v_f) / v0**2
+
+    right = {"my_bound": my_bound}
+    assert_right_and_wrong("rw-ex-bound", {}, right, {"my_bound": numpy_only}, {"my_bound": no_velocity_term})
+
+
+def test_rw_ex_hover():
+    assert_right_and_wrong(
+        "rw-ex-hover", {}, {"answer_rw_hover_y": 1.0}, {"answer_rw_hover_y": 0.5}, {"answer_rw_hover_y": ...}
+    )
+
+
+def test_rw_ex_range():
+    from ueejam import aircraft
+
+    s = ueejam.paper_case(1, aircraft="rotary-wing", dt=2.0)
+    rotor = aircraft.of(s)
+    v_mr, v_me = rotor.max_range_speed(s), rotor.max_endurance_speed(s)
+    slope = float(rotor.level_power(s, v_mr)) / v_mr
+    wrong = float(rotor.level_power(s, v_me)) / v_me  # at the maximum-endurance speed
+    page = {"s": s, "rotor": rotor}
+    assert_right_and_wrong("rw-ex-range", page, {"answer_rw_slope": slope}, {"answer_rw_slope": wrong})
