@@ -245,9 +245,9 @@ def test_lo_ex_seed(tmp_path):
     options = dict(strategy="merged", guarantee=False)
     cache = ResultCache(tmp_path)
     page = {"random_start": random_start, "case": 1, "seed": 7, "waypoints": 4, "OPTIONS": options, "cache": cache}
-    s2 = ueejam.paper_case(2, dt=2.0)
+    s2 = ueejam.paper_case(1, dt=2.0)  # the page's case 2 would do as well; case 1 is smaller
     ee = [
-        ueejam.solve(s2, "max-ee", start=random_start(s2, k, 4), **options).metrics.table1_energy_efficiency
+        cache.solve(s2, "max-ee", start=random_start(s2, k, 4), **options).metrics.table1_energy_efficiency
         for k in (7, 8)
     ]
     gap = 100 * abs(ee[1] / ee[0] - 1)
