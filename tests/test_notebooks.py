@@ -159,6 +159,9 @@ def test_figures_2_and_3_and_the_claims_of_section_iv(executed):
     assert g["closer"] == "Yes"
     assert g["thr_vmax_1"] <= g["vmax"] * (1 + 1e-6) and g["f23_ex_legs_bound"] <= g["thr_arrive_1"]
     assert g["f23_ex_T_solved"] == pytest.approx(g["f23_ex_T_predicted"], abs=3 * g["f23_ex_T_dt"])
+    # under the printed (1) a slot moves at most v_max dt + a_max dt^2 / 2, so the bound is below gap / v_max
+    assert g["f23_ex_legs_bound"] == pytest.approx(g["f23_ex_legs_gap"] / (100.0 + 5.0 * 0.5 / 2), rel=1e-9)
+    assert g["f23_ex_legs_bound"] < g["f23_ex_legs_naive"]
     assert_image_file(workdir / "figure2.png")
     assert_image_file(workdir / "figure3.png")
 
@@ -203,6 +206,9 @@ def test_table1_matches_the_paper(executed):
     assert g["t1_a1_default_worst"] >= -0.5  # every default run at least the printed run minus 0.5 %
     for k in (1, 2, 3, 4):
         assert g[f"t1_a1_ee{k}"] >= by[("max-ee", k)]["paper_table1_energy_efficiency"]
+    # the printed algorithm ends below the default in every Max-EE case: part of the gain is the variant's
+    assert 0 < g["t1_a1_below_min"] <= g["t1_a1_below_max"]
+    assert 0 < g["t1_a1_variant_share_min"] <= g["t1_a1_variant_share_max"] < 100
     html = "".join(html_outputs(nb))
     assert f"{by[('max-ee', 2)]['ours_table1_energy_efficiency']:.2f}" in html and "6.34" in html
     assert html.count('class="table1"') >= 2  # the default table and Algorithm 1's
@@ -241,6 +247,7 @@ def test_local_optima_gallery(executed):
     assert g["lo_starts"] >= 4 and g["lo_distinct"] >= 2
     assert g["lo_none_worse"] == "none"  # SCA never ends below its start
     assert 0 <= g["lo_ex_swapped"] <= g["lo_ex_pairs"] == g["lo_starts"] * (g["lo_starts"] - 1) // 2
+    assert g["lo_ex_swapped"] + g["lo_ex_kept"] + g["lo_ex_ties"] == g["lo_ex_pairs"]
     assert g["lo_best_ee"] > g["lo_worst_ee"] and g["lo_spread"] > 0
     assert len(images(nb)) >= 1
 
@@ -294,6 +301,7 @@ def test_explorer_notebook_runs_and_compares_the_refilled_pool_with_kernels_on_d
     assert (g["real_reload"], g["real_arrival"]) == (refill["first_reload"]["p95"], refill["first_arrival"]["p95"])
     sooner = (refill["errors"], refill["first_page"]["p95"]) < (on_demand["errors"], on_demand["first_page"]["p95"])
     assert g["real_sooner"] == ("the refilled pool" if sooner else "the kernels started on demand")
+    assert 0 <= g["real_runs_met"] <= g["real_runs_n"] == len(refill["runs"])  # every run counted, not the median
 
 
 def test_robust_chapter_and_the_claims_of_issue_11(executed):
@@ -315,6 +323,9 @@ def test_robust_chapter_and_the_claims_of_issue_11(executed):
     # issue 24: disks under the urban LoS/NLoS channel (the notebook asserts the Monte Carlo check itself)
     assert g["rb_los_nearest_gap"] >= -1e-12 and g["rb_los_bound_excess"] <= 1e-9
     assert g["rb_los_margin_robust"] >= 0 and g["rb_los_worst_robust"] > g["rb_los_worst_paper"]
+    # rb-ex-case4 compares with case 3 at the exercise's slots: the same runs as rb-ex-mu's default threshold
+    assert g["rb_ex4_price3"] == pytest.approx(g["rb_ex_mu_price_loose"], abs=1e-12)
+    assert g["rb_ex4_gain3"] == pytest.approx(g["rb_ex_mu_gain_loose"], abs=1e-12)
     assert len(images(nb)) >= 3 and all(im.std() > 0.01 for im in images(nb))
 
 
@@ -331,4 +342,8 @@ def test_los_nlos_chapter(executed):
     assert g["fn_above_highrise"] < 95.0 and g["fn_h_highrise"].startswith("no height")
     assert int(g["fn_h_suburban"].removesuffix(" m")) > 80
     assert g["gap_src"] >= -1e-6 and g["gap_jam"] >= -1e-6  # the plotted bounds hold on a fine grid
+    assert g["above_min_env"] == "high-rise" and g["above_min"] < 90 < g["above_next"]  # LoS straight above a node
+    assert g["n_less_energy"] <= g["n_cases"] and g["n_more_thr"] <= g["n_cases"]
+    assert 0 <= g["hr_strict"] <= g["n_cases"] and g["hr_gain_min"] >= -1e-9  # the high-rise exercise
+    assert 0 < g["r95"] < 2000.0
     assert len(images(nb)) >= 4
