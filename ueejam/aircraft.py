@@ -31,6 +31,7 @@ import numpy as np
 from scipy.optimize import minimize_scalar
 
 from .bounds import speed_sq_lower_bound
+from .dpp import ParameterSet
 
 if TYPE_CHECKING:  # pragma: no cover
     from .scenario import Scenario
@@ -66,11 +67,11 @@ class Terms:
     slack: cp.Variable | None = None
 
 
-def _speed_floor(s: Scenario, v, v_f: np.ndarray, speed_unit: float) -> dict:
+def _speed_floor(s: Scenario, V_l, speed_unit: float) -> dict:
     """(17): v_min^2 <= V^l[n], the tangent of ||v[n]||^2 (none when v_min = 0: ||v||^2 >= 0 always)."""
     if s.v_min == 0:
         return {}
-    return {"(17)": [speed_sq_lower_bound(v, v_f) >= (s.v_min / speed_unit) ** 2]}
+    return {"(17)": [V_l >= (s.v_min / speed_unit) ** 2]}
 
 
 class FixedWing:
@@ -98,13 +99,19 @@ class FixedWing:
         """The speed of most metres per joule (least P / V), (c2 / c1)^(1/4), clipped to [v_min, v_max]."""
         return min(max((s.c2 / s.c1) ** 0.25, s.v_min), s.v_max)
 
-    def terms(self, s: Scenario, v, a, v_f: np.ndarray, objective: str, speed_unit: float, accel_unit: float) -> Terms:
-        """(17) and, for the EE objective, (11b), (18) and the cone of c2/tau (1 + ||a||^2/g^2)."""
+    def terms(
+        self, s: Scenario, v, a, V_l, par: ParameterSet, objective: str, speed_unit: float, accel_unit: float
+    ) -> Terms:
+        """(17) and, for the EE objective, (11b), (18) and the cone of c2/tau (1 + ||a||^2/g^2).
+
+        ``V_l`` is V^l[n] of Sec. III-B, the tangent of ||v[n]||^2 at the expansion point
+        (an affine expression of v whose coefficients are parameters); ``par`` takes any
+        further parameters (none here).
+        """
         N, u = s.N, speed_unit
-        out = Terms(speed=_speed_floor(s, v, v_f, u))
+        out = Terms(speed=_speed_floor(s, V_l, u))
         if objective != "ee":
             return out
-        V_l = speed_sq_lower_bound(v, v_f)  # V^l[n], Sec. III-B
         tau = cp.Variable(N, name="tau", pos=True)
         out.energy["(11b)"] = [tau >= s.v_min / u]  # tau[n] >= v_min
         out.energy["(18)"] = [cp.square(tau) <= V_l]  # tau[n]^2 <= V^l[n]
@@ -175,16 +182,24 @@ class RotaryWing:
         """The speed of least energy per metre P(V) / V in [max(v_min, 0+), v_max] (m/s)."""
         return self._least(s, lambda V: self.level_power(s, np.maximum(V, 1e-9)) / np.maximum(V, 1e-9))
 
-    def terms(self, s: Scenario, v, a, v_f: np.ndarray, objective: str, speed_unit: float, accel_unit: float) -> Terms:
-        """(17) where v_min > 0 and, for the EE objective, the slack y with its bound and the power in W."""
+    def terms(
+        self, s: Scenario, v, a, V_l, par: ParameterSet, objective: str, speed_unit: float, accel_unit: float
+    ) -> Terms:
+        """(17) where v_min > 0 and, for the EE objective, the slack y with its bound and the power in W.
+
+        ``V_l`` is the tangent of ||v[n]||^2 (as for :class:`FixedWing`); y_f, tight at the
+        expansion point, is a parameter of ``par``.
+        """
         N, u = s.N, speed_unit
-        out = Terms(speed=_speed_floor(s, v, v_f, u))
+        out = Terms(speed=_speed_floor(s, V_l, u))
         if objective != "ee":
             return out
         y = cp.Variable(N, name="y", pos=True)  # y[n] >= 0
-        y_f = induced_slack(np.linalg.norm(v_f, axis=1) * u, s.v0)  # tight at the expansion point
-        # 1 / y^2 <= y_f^2 + 2 y_f (y - y_f) + (||v_f||^2 + 2 v_f.(v - v_f)) / v0^2
-        out.energy["y"] = [cp.power(y, -2) <= slack_bound(y, v, y_f, v_f, s.v0 / u)]
+        y_f = par.add(lambda s, p: induced_slack(np.linalg.norm(p.v, axis=1), s.v0), N, nonneg=True, name="y_f")
+        # 1 / y^2 <= y_f^2 + 2 y_f (y - y_f) + (||v_f||^2 + 2 v_f.(v - v_f)) / v0^2: slack_bound, with
+        # y_f^2 + 2 y_f (y - y_f) = 2 y_f y - y_f^2 written affinely in the parameters
+        y_f_sq = par.add(lambda s, p: induced_slack(np.linalg.norm(p.v, axis=1), s.v0) ** 2, N, name="y_f^2")
+        out.energy["y"] = [cp.power(y, -2) <= 2 * cp.multiply(y_f, y) - y_f_sq + V_l / (s.v0 / u) ** 2]
         speed_sq = cp.sum(cp.square(v), axis=1) * u**2  # ||v||^2 in (m/s)^2
         parasitic = 0.5 * s.d0 * s.rho * s.solidity * s.rotor_area * u**3 * cp.power(cp.norm(v, 2, axis=1), 3)
         out.power = s.P0 + 3 * s.P0 / s.U_tip**2 * speed_sq + s.Pi * y + parasitic  # W

@@ -39,7 +39,7 @@ from .initial import Trajectory, check_feasible, track
 from .model import Metrics
 from .options import AUTO_RANK_ITERATIONS, AUTO_STARTS, NAMED_STARTS, SolveOptions, solve_options
 from .scenario import Scenario
-from .subproblem import SOLVE_COUNTER, ExpansionPoint, SolverError, build
+from .subproblem import SOLVE_COUNTER, ExpansionPoint, SolverError, compiled
 
 #: The two benchmarks of Section IV, feasible points of the Max-EE problem (its guarantee uses them).
 BENCHMARKS = ("max-throughput", "max-ee-no-jamming")
@@ -242,7 +242,7 @@ def _sca(
     start: Trajectory,
     options: SolveOptions,
     callback: Callable[[Iteration, Trajectory], None] | None = None,
-    builder: Builder = build,
+    builder: Builder = compiled,
 ) -> _Run:
     """SCA from a feasible ``start`` on ``design`` ("ee" objective or "throughput").
 
@@ -400,13 +400,14 @@ def solve_with(
     *,
     benchmarks: Sequence[Solution] | None = None,
     callback: Callable[[Iteration, Trajectory], None] | None = None,
-    builder: Builder = build,
+    builder: Builder = compiled,
 ) -> Solution:
     """:func:`ueejam.solve` with its options as one :class:`ueejam.SolveOptions`, and the subproblem ``builder``.
 
     ``builder(scenario, point, objective, bound_height)`` makes the convex problem (25) of
-    each SCA iteration (default :func:`ueejam.subproblem.build`); ``benchmarks.solver``
-    passes one that builds the problem again for every solve.
+    each SCA iteration (default :func:`ueejam.subproblem.compiled`, which reuses one compiled
+    problem per shape); ``benchmarks.solver`` passes one that builds the problem again for
+    every solve.
     """
     t0, solves0, solver_time0 = time.perf_counter(), SOLVE_COUNTER.solves, SOLVE_COUNTER.solver_time
     _check(scenario, algorithm, options, benchmarks)

@@ -49,6 +49,7 @@ lower bound of it. The channel's upper bound of psi at rho_m(q_f) on that lower 
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import TYPE_CHECKING
@@ -57,6 +58,7 @@ import cvxpy as cp
 import numpy as np
 
 from .channel import elevation_deg, environment, inverse_gain_of_rho, psi_slope
+from .dpp import ParameterSet
 
 if TYPE_CHECKING:  # pragma: no cover
     from .scenario import Scenario
@@ -85,6 +87,13 @@ def rate_exact(L, I, bandwidth: float):
     return bandwidth * np.log2(1 + 1 / (np.asarray(L) * np.asarray(I)))
 
 
+def _lemma1(L_f: np.ndarray, I_f: np.ndarray, bandwidth: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """R~ at (L_f, I_f) and Lemma 1's coefficients A_su, B_su of eq. (15)."""
+    A = -bandwidth * LOG2E / (L_f + L_f**2 * I_f)  # A_su of Lemma 1
+    B = -bandwidth * LOG2E / (I_f + I_f**2 * L_f)  # B_su of Lemma 1
+    return bandwidth * np.log2(1 + 1 / (L_f * I_f)), A, B
+
+
 def rate_lower_bound(L, I, L_f: np.ndarray, I_f: np.ndarray, bandwidth: float):
     """Lemma 1: R~^l[n], the tangent plane of the convex R~ at (L_f, I_f), eq. (15).
 
@@ -92,9 +101,17 @@ def rate_lower_bound(L, I, L_f: np.ndarray, I_f: np.ndarray, bandwidth: float):
     depends on L and I only through L / L_f, I / I_f and L_f I_f, so it is the same in
     any units in which L I = 1 / SINR.
     """
-    A = -bandwidth * LOG2E / (L_f + L_f**2 * I_f)  # A_su of Lemma 1
-    B = -bandwidth * LOG2E / (I_f + I_f**2 * L_f)  # B_su of Lemma 1
-    return bandwidth * np.log2(1 + 1 / (L_f * I_f)) + _mul(A, L - L_f) + _mul(B, I - I_f)  # (15)
+    R_f, A, B = _lemma1(L_f, I_f, bandwidth)
+    return R_f + _mul(A, L - L_f) + _mul(B, I - I_f)  # (15)
+
+
+def rate_tangent_coefficients(L_f: np.ndarray, I_f: np.ndarray, bandwidth: float) -> tuple[np.ndarray, ...]:
+    """(R_f, A L_f, B I_f): eq. (15) as R_f + A L_f (l - 1) + B I_f (i - 1) in l = L / L_f, i = I / I_f.
+
+    The form the subproblem uses, its three coefficients parameters (:mod:`ueejam.dpp`).
+    """
+    R_f, A, B = _lemma1(L_f, I_f, bandwidth)
+    return R_f, A * L_f, B * I_f
 
 
 def speed_sq_lower_bound(v, v_f: np.ndarray):
@@ -273,17 +290,49 @@ def psi_bound(scenario: Scenario, point, rho_f: np.ndarray, side: str) -> PsiBou
 
 
 # ------------------------------------------------------------------ the bounds, in the subproblem
+def source_coefficients(scenario: Scenario, q_f: np.ndarray, ell: float) -> tuple[np.ndarray, ...]:
+    """The numbers of :func:`source_constraint` at q_f (m): rho_f, alpha, kappa over ell^2, and D(0) / D_f."""
+    src = np.array(scenario.source)
+    b = psi_bound(scenario, src, np.sum((q_f - src) ** 2, axis=1), "below")
+    return b.rho_f / ell**2, b.slope * b.x_f / ell**2, 0.5 * b.c * b.x_f**2 / ell**2, b.x_0 / b.x_f
+
+
+def source_rows(scenario: Scenario, q, l, ell: float, rho_f, alpha, kappa, least) -> list:
+    """(13) for a LoS/NLoS channel from its coefficients (numbers or cvxpy Parameters, :func:`source_coefficients`)."""
+    src = np.array(scenario.source)
+    lhs = cp.sum(cp.square(q - src[None, :] / ell), axis=1) + cp.multiply(kappa, cp.square(l - 1))
+    return [lhs <= rho_f + cp.multiply(alpha, l - 1), l >= least]  # and x >= D(0)
+
+
 def source_constraint(scenario: Scenario, q_f: np.ndarray, q, l, ell: float) -> list:
     """(13) for a LoS/NLoS channel, on the subproblem's scaled variables (q in ell, L = L_f l).
 
     rho_s(q) <= psi(x) with x = P_s beta0 L = D_f l, by the lower bound of psi:
     ||q - q_s||^2 + c D_f^2 / 2 (l - 1)^2 <= rho_f + psi'_f D_f (l - 1), all over ell^2.
     """
-    src = np.array(scenario.source)
-    b = psi_bound(scenario, src, np.sum((q_f - src) ** 2, axis=1), "below")
-    alpha, kappa = b.slope * b.x_f / ell**2, 0.5 * b.c * b.x_f**2 / ell**2
-    lhs = cp.sum(cp.square(q - src[None, :] / ell), axis=1) + cp.multiply(kappa, cp.square(l - 1))
-    return [lhs <= b.rho_f / ell**2 + cp.multiply(alpha, l - 1), l >= b.x_0 / b.x_f]  # and x >= D(0)
+    return source_rows(scenario, q, l, ell, *source_coefficients(scenario, q_f, ell))
+
+
+def jammer_coefficients(scenario: Scenario, rho_f: np.ndarray, ell: float) -> tuple[np.ndarray, ...]:
+    """The numbers of :func:`jammer_constraint` at the worst points' distances rho_f (m^2, (N, M)).
+
+    rho_f, alpha and kappa over ell^2, and 1 where a jammer's bound is pinned (else 0).
+    """
+    jam = scenario.jammer_array
+    bounds = [psi_bound(scenario, jam[m], rho_f[:, m], "above") for m in range(scenario.M)]
+    stack = lambda f: np.column_stack([f(b) for b in bounds])
+    alpha = stack(lambda b: b.slope * b.x_f) / ell**2
+    kappa = stack(lambda b: 0.5 * b.c * b.x_f**2) / ell**2
+    pinned = stack(lambda b: b.pinned).astype(float)  # right above a jammer's worst point: d_m <= d_f
+    return rho_f / ell**2, alpha, kappa, pinned
+
+
+def jammer_rows(delta, rho_l, rho_f, alpha, kappa, pinned) -> list:
+    """(23) for a LoS/NLoS channel from its coefficients (numbers or cvxpy Parameters, :func:`jammer_coefficients`)."""
+    return [
+        rho_f + cp.multiply(alpha, delta - 1) + cp.multiply(kappa, cp.square(delta - 1)) <= rho_l,
+        cp.multiply(pinned, delta - 1) <= 0,
+    ]
 
 
 def jammer_constraint(scenario: Scenario, q_f: np.ndarray, q, delta, ell: float, rho_f=None, rho_l=None) -> list:
@@ -299,15 +348,28 @@ def jammer_constraint(scenario: Scenario, q_f: np.ndarray, q, delta, ell: float,
     if rho_f is None:
         rho_f = KnownPositions().rho(q_f, jam)  # (N, M)
         rho_l = distance_sq_lower_bound(q, q_f / ell, jam / ell, 0.0)  # the tangent of rho_m, (22) without H^2
-    bounds = [psi_bound(scenario, jam[m], rho_f[:, m], "above") for m in range(scenario.M)]
-    stack = lambda f: np.column_stack([f(b) for b in bounds])
-    alpha = stack(lambda b: b.slope * b.x_f) / ell**2
-    kappa = stack(lambda b: 0.5 * b.c * b.x_f**2) / ell**2
-    pinned = stack(lambda b: b.pinned).astype(float)  # right above a jammer's worst point: d_m <= d_f
-    return [
-        rho_f / ell**2 + cp.multiply(alpha, delta - 1) + cp.multiply(kappa, cp.square(delta - 1)) <= rho_l,
-        cp.multiply(pinned, delta - 1) <= 0,
-    ]
+    return jammer_rows(delta, rho_l, *jammer_coefficients(scenario, rho_f, ell))
+
+
+def affine_coefficients(f: Callable[[np.ndarray], np.ndarray], n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(c, g_x, g_y) with f(q) = c + g_x x + g_y y row by row, for f affine in each row q[n] = (x[n], y[n]).
+
+    ``f`` maps (n, 2) positions to an (n,) or (n, M) array whose row n depends on q[n]
+    alone (a tangent of (22)); the coefficients are its values at 0 and along each axis.
+    """
+    zero, ex, ey = np.zeros((n, 2)), np.tile([1.0, 0.0], (n, 1)), np.tile([0.0, 1.0], (n, 1))
+    c = f(zero)
+    return c, f(ex) - c, f(ey) - c
+
+
+def affine_rows(q, c, g_x, g_y):
+    """c + g_x x + g_y y, broadcast over the columns of ``c`` (numbers or Parameters; q a cvxpy (n, 2) expression)."""
+    n = q.shape[0]
+    cols = 1 if len(c.shape) == 1 else c.shape[1]
+    x, y = q[:, 0], q[:, 1]
+    if len(c.shape) > 1:
+        x, y = (cp.reshape(z, (n, 1), order="C") @ np.ones((1, cols)) for z in (x, y))
+    return c + cp.multiply(g_x, x) + cp.multiply(g_y, y)
 
 
 # ================================================================== the extensions: one object each
@@ -375,29 +437,44 @@ class FreeSpaceTerms:
 
     bound_height: bool = True
 
-    def source(self, scenario: Scenario, point, q, l, ell: float) -> list:
-        """(13) ||q[n] - q_s||^2 + H^2 <= P_s beta0 L_f[n] l[n], on the scaled variables (q in ell, L = L_f l)."""
-        s = scenario
-        dist_s = cp.sum(cp.square(q - np.array(s.source)[None, :] / ell), axis=1) + (s.H / ell) ** 2
-        return [cp.multiply(dist_s, ell**2 / (s.P_s * s.beta0 * point.L)) <= l]  # (13)
+    def source(self, scenario: Scenario, par: ParameterSet, q, l, ell: float) -> list:
+        """(13) ||q[n] - q_s||^2 + H^2 <= P_s beta0 L_f[n] l[n], on the scaled variables (q in ell, L = L_f l).
 
-    def jammer(self, scenario: Scenario, point, rho_f: np.ndarray, rho_l, delta, ell: float) -> list:
+        The coefficient ell^2 / (P_s beta0 L_f[n]) is a parameter (``par``).
+        """
+        s = scenario
+        coef = par.add(lambda s, p: ell**2 / (s.P_s * s.beta0 * p.L), s.N, nonneg=True, name="(13)")
+        dist_s = cp.sum(cp.square(q - np.array(s.source)[None, :] / ell), axis=1) + (s.H / ell) ** 2
+        return [cp.multiply(dist_s, coef) <= l]  # (13)
+
+    def jammer(self, scenario: Scenario, par: ParameterSet, rho_l, delta, ell: float) -> list:
         """(23) d_f delta <= rho^l_m(q) + H^2, all over ell^2 (d_m = d_f delta, rho^l_m in ell^2)."""
         h_sq = (scenario.H / ell) ** 2 if self.bound_height else 0.0
-        return [cp.multiply(point.d / ell**2, delta) <= rho_l + h_sq]  # (23) with (22) + H^2
+        d_f = par.add(lambda s, p: p.d / ell**2, (scenario.N, scenario.M), nonneg=True, name="d_f")
+        return [cp.multiply(d_f, delta) <= rho_l + h_sq]  # (23) with (22) + H^2
 
 
 @dataclass(frozen=True)
 class LosNlosTerms:
     """A LoS/NLoS channel (:mod:`ueejam.channel`): the psi surrogates of the module docstring."""
 
-    def source(self, scenario: Scenario, point, q, l, ell: float) -> list:
-        """(13) by :func:`source_constraint`."""
-        return source_constraint(scenario, point.q, q, l, ell)
+    def source(self, scenario: Scenario, par: ParameterSet, q, l, ell: float) -> list:
+        """(13) by :func:`source_constraint`, its coefficients parameters (``par``)."""
+        N = scenario.N
+        coef = par.add(
+            lambda s, p: source_coefficients(s, p.q, ell), N, N, N, N, nonneg=(False, False, True, False), name="(13)"
+        )
+        return source_rows(scenario, q, l, ell, *coef)
 
-    def jammer(self, scenario: Scenario, point, rho_f: np.ndarray, rho_l, delta, ell: float) -> list:
-        """(23) by :func:`jammer_constraint` at the worst points' distances rho_f (m^2) and the bound rho_l."""
-        return jammer_constraint(scenario, point.q, None, delta, ell, rho_f=rho_f, rho_l=rho_l)
+    def jammer(self, scenario: Scenario, par: ParameterSet, rho_l, delta, ell: float) -> list:
+        """(23) by :func:`jammer_constraint` at the worst points of the scenario's uncertainty set."""
+        shape = (scenario.N, scenario.M)
+
+        def coefficients(s: Scenario, p) -> tuple[np.ndarray, ...]:
+            return jammer_coefficients(s, uncertainty_set(s).rho(p.q, s.jammer_array), ell)
+
+        coef = par.add(coefficients, shape, shape, shape, shape, nonneg=(False, False, True, True), name="(23)")
+        return jammer_rows(delta, rho_l, *coef)
 
 
 def channel_terms(scenario: Scenario, bound_height: bool = True) -> FreeSpaceTerms | LosNlosTerms:

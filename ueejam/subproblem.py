@@ -21,23 +21,25 @@ everything in SI units.
 
 from __future__ import annotations
 
+import dataclasses
 import threading
 import time
 import warnings
+from collections import OrderedDict
 from dataclasses import dataclass, field
 
 import cvxpy as cp
 import numpy as np
 
-from . import aircraft, bounds, model
-from .bounds import rate_lower_bound, speed_sq_lower_bound
+from . import aircraft, bounds, conic, model
+from .dpp import ParameterSet
 from .scenario import Scenario
 
 LENGTH_UNIT = 100.0  # m: squared distances are in units of (100 m)^2 (errata: erratum-numerics)
 TIME_UNIT = 10.0  # s: velocities are in units of 10 m/s and accelerations of 1 m/s^2
 SPEED_UNIT = LENGTH_UNIT / TIME_UNIT
 ACCEL_UNIT = LENGTH_UNIT / TIME_UNIT**2
-SOLVER = "CLARABEL"
+SOLVER = "CLARABEL"  # the solver's name; solves go through its interface of ueejam.conic (the same Clarabel)
 #: Clarabel's stopping tolerances. Its defaults (1e-8) are at the edge of what double
 #: precision reaches on these problems: half the Max-Throughput subproblems of Table I's
 #: case 4, and some with four or five jammers even at 1e-7, ended "optimal_inaccurate",
@@ -78,7 +80,7 @@ def solve_problem(problem: cp.Problem, what: str, **options) -> float:
     try:
         with warnings.catch_warnings():  # cvxpy warns of an inaccurate solution; we raise instead
             warnings.filterwarnings("ignore", message="Solution may be inaccurate", category=UserWarning)
-            problem.solve(solver=SOLVER, **{**SOLVER_OPTIONS, **options})
+            problem.solve(solver=conic.SOLVER, **{**SOLVER_OPTIONS, **options})
     except cp.error.SolverError as exc:
         raise SolverError(f"{SOLVER} failed on {what}: {exc}", "solver_error") from exc
     SOLVE_COUNTER.solves += 1
@@ -192,10 +194,15 @@ class Subproblem:
         sum_n R~^l[n] in kbit/s and E~_UAV in J (None for Max Throughput).
     constraints : dict
         Lists of cvxpy constraints keyed by the paper's equation label.
+    data : ParameterSet
+        The problem's parameters (the expansion point's data and the jammers'), each with
+        the function that computes it; :meth:`update` sets them.
+    key : tuple
+        The shape (:func:`shape_key`): the scenarios this problem can be moved to.
     """
 
     scenario: Scenario
-    point: ExpansionPoint
+    point: ExpansionPoint | None
     objective_kind: str
     problem: cp.Problem
     variables: dict
@@ -204,6 +211,28 @@ class Subproblem:
     denominator: cp.Expression | None
     rate_lb: cp.Expression
     constraints: dict
+    data: ParameterSet = field(default_factory=ParameterSet, repr=False)
+    key: tuple = field(default=(), repr=False)
+
+    def update(self, scenario: Scenario, point: ExpansionPoint) -> Subproblem:
+        """Move the problem to ``point`` of ``scenario`` (same shape) by setting its parameters; returns self.
+
+        No compilation follows: the next solve reuses cvxpy's compiled problem. ``scenario``
+        may differ from the one built in :data:`DATA_FIELDS` only (e.g. a jammer moved).
+
+        Raises
+        ------
+        ValueError
+            If ``scenario`` has another shape, or ``point`` does not have N slots.
+        """
+        if self.key and shape_key(scenario, self.objective_kind, self.key[-1]) != self.key:
+            raise ValueError("scenario has another shape than this subproblem (see ueejam.subproblem.shape_key)")
+        N, M = scenario.N, scenario.M
+        if point.q.shape != (N, 2) or point.v.shape != (N, 2) or point.d.shape != (N, M):
+            raise ValueError(f"point must have N = {N} slots and M = {M} jammers, got q of shape {point.q.shape}")
+        self.data.assign(scenario, point)
+        self.scenario, self.point = scenario, point
+        return self
 
     def solve(self, lam: float | None = None, **solver_options) -> SubproblemSolution:
         """Solve with Clarabel (for the EE problem, at the given lambda); values in SI units.
@@ -263,15 +292,26 @@ def build(scenario: Scenario, point: ExpansionPoint, objective: str = "ee", boun
     bound_height : bool
         Include the UAV's height H^2 in the jammer-distance bound (22). False uses the
         bound as printed, which underestimates every jammer distance by H^2 (:ref:`erratum-height`).
+
+    Notes
+    -----
+    The expansion point's data (its tangents, slack values and worst-case jammer points)
+    and the jammers' positions and powers are cvxpy Parameters, so the problem is DPP:
+    :meth:`Subproblem.update` moves it to a new point without compiling it again, and
+    :func:`compiled` keeps one per shape for the algorithms. Every call of ``build``
+    returns a new problem.
     """
+    return template(scenario, objective, bound_height).update(scenario, point)
+
+
+def template(scenario: Scenario, objective: str = "ee", bound_height: bool = True) -> Subproblem:
+    """The parameterised subproblem (25) of ``scenario``'s shape, at no point yet (:meth:`Subproblem.update`)."""
     if objective not in OBJECTIVES:
         raise ValueError(f"objective must be one of {OBJECTIVES}, got {objective!r}")
     s = scenario
     link = bounds.channel_terms(s, bound_height)  # free space or LoS/NLoS: its (13) and (23)
-    jammers = bounds.uncertainty_set(s)  # known positions or disks: rho_m(q) and its lower bound
     N, M, ell, u = s.N, s.M, LENGTH_UNIT, SPEED_UNIT
-    jam = s.jammer_array / ell
-    q_f, v_f = point.q / ell, point.v / u
+    par = ParameterSet()  # the data, each parameter with the function that computes it at a point
 
     q, v, a = trajectory_variables(N)
     # The slacks, each a multiple of its value at the expansion point (errata: erratum-numerics):
@@ -279,34 +319,49 @@ def build(scenario: Scenario, point: ExpansionPoint, objective: str = "ee", boun
     l = cp.Variable(N, name="l", pos=True)
     i = cp.Variable(N, name="i", pos=True)
     delta = cp.Variable((N, M), name="delta") if M else None
-    L, I = cp.multiply(point.L, l), cp.multiply(point.I, i)
+    L_f = par.add(lambda s, p: p.L, N, nonneg=True, name="L_f")
+    I_f = par.add(lambda s, p: p.I, N, nonneg=True, name="I_f")
+    L, I = cp.multiply(L_f, l), cp.multiply(I_f, i)
 
     con = kinematics(s, q, v, a)  # (1)-(6)
+    # V^l[n] = ||v_f[n]||^2 + 2 v_f[n]^T (v[n] - v_f[n]) = 2 v_f[n]^T v[n] - ||v_f[n]||^2 (Sec. III-B)
+    v_f = par.add(lambda s, p: p.v / u, (N, 2), name="v_f")
+    v_f_sq = par.add(lambda s, p: np.sum((p.v / u) ** 2, axis=1), N, nonneg=True, name="||v_f||^2")
+    V_l = 2 * cp.sum(cp.multiply(v_f, v), axis=1) - v_f_sq
     # the aircraft's power model: (17), and for "ee" (11b), (18) with tau (fixed-wing) or the slack y (rotary-wing)
-    air = aircraft.of(s).terms(s, v, a, v_f, objective, SPEED_UNIT, ACCEL_UNIT)
+    air = aircraft.of(s).terms(s, v, a, V_l, par, objective, SPEED_UNIT, ACCEL_UNIT)
     con.update(air.speed)
-    con["(13)"] = link.source(s, point, q, l, ell)  # P_s g_su[n] >= 1/L[n]
+    con["(13)"] = link.source(s, par, q, l, ell)  # P_s g_su[n] >= 1/L[n]
+    noise = par.add(lambda s, p: s.noise_power / p.I, N, nonneg=True, name="sigma^2/I_f")
     if M:
         # (19) sum_m P_m beta0 / d_m[n] + sigma^2 <= I[n], divided by I_f[n]
-        jam_coef = s.jammer_powers[None, :] * s.beta0 / (point.d * point.I[:, None])
-        con["(19)"] = [cp.sum(cp.multiply(jam_coef, cp.inv_pos(delta)), axis=1) + s.noise_power / point.I <= i]
+        jam_coef = par.add(_jammer_coefficient, (N, M), nonneg=True, name="(19)")
+        con["(19)"] = [cp.sum(cp.multiply(jam_coef, cp.inv_pos(delta)), axis=1) + noise <= i]
         con["(21)"] = [delta >= 0]  # d_m[n] >= 0
-        # (23) d_m[n] <= q^l_{u,m}[n]: the channel's bound on the uncertainty set's lower bound rho^l_m of (22)
-        rho_f = jammers.rho(point.q, s.jammer_array)  # m^2, each jammer's worst point at q_f
-        rho_l = jammers.rho_lower_bound(q, q_f, jam, ell)  # in ell^2
-        con["(23)"] = link.jammer(s, point, rho_f, rho_l, delta, ell)
+        # (23) d_m[n] <= q^l_{u,m}[n]: the channel's bound on the uncertainty set's lower bound rho^l_m of (22),
+        # an affine function of q whose coefficients (each jammer's worst point at q_f) are parameters
+        rho = par.add(_rho_tangent, (N, M), (N, M), (N, M), name="(22)")
+        con["(23)"] = link.jammer(s, par, bounds.affine_rows(q, *rho), delta, ell)
     else:
-        con["(14)"] = [s.noise_power / point.I <= i]  # no jammers: sigma^2 <= I[n]
+        con["(14)"] = [noise <= i]  # no jammers: sigma^2 <= I[n]
 
-    rate_lb = rate_lower_bound(L, I, point.L, point.I, s.bandwidth / 1e3)  # (15), kbit/s
+    # (15), kbit/s: R_f + A L_f (l - 1) + B I_f (i - 1)
+    R_f, A_L, B_I = par.add(
+        lambda s, p: bounds.rate_tangent_coefficients(p.L, p.I, s.bandwidth / 1e3), N, N, N, name="(15)"
+    )
+    rate_lb = R_f + cp.multiply(A_L, l - 1) + cp.multiply(B_I, i - 1)
     numerator = cp.sum(rate_lb)
     lam = cp.Parameter(nonneg=True, name="lambda", value=0.0)
     scale = N * s.bandwidth / 1e3  # the solver sees the objective in bit/s/Hz per slot
 
-    denominator = None
+    denominator, start_sq = None, None
     if objective == "ee":
         con.update(air.energy)
-        denominator = s.dt * cp.sum(air.power) + _delta_k_upper(s, v * u, point.v)  # E~_UAV of (24), J
+        if s.mass != 0 and s.v_start is None:
+            # the tangent V^l[1] of Delta_K as a variable: lambda may multiply no parameter (DPP)
+            start_sq = cp.Variable(name="V^l[1]")
+            con["V^l[1]"] = [start_sq == V_l[0]]
+        denominator = s.dt * cp.sum(air.power) + _delta_k_upper(s, v * u, start_sq)  # E~_UAV of (24), J
         problem = cp.Problem(cp.Minimize((lam * denominator - numerator) / scale), _flatten(con))  # (25)
     else:
         problem = cp.Problem(cp.Maximize(numerator / scale), _flatten(con))
@@ -322,17 +377,83 @@ def build(scenario: Scenario, point: ExpansionPoint, objective: str = "ee", boun
         delta=delta,
         L=L,
         I=I,
-        d=None if delta is None else cp.multiply(point.d, delta),
+        d=None if delta is None else cp.multiply(par.add(lambda s, p: p.d, (N, M), nonneg=True, name="d_f"), delta),
     )
-    return Subproblem(s, point, objective, problem, variables, lam, numerator, denominator, rate_lb, con)
+    sp = Subproblem(s, None, objective, problem, variables, lam, numerator, denominator, rate_lb, con)
+    sp.data, sp.key = par, shape_key(s, objective, bound_height)
+    return sp
 
 
-def _delta_k_upper(s: Scenario, v, v_f: np.ndarray):
+def _jammer_coefficient(s: Scenario, p: ExpansionPoint) -> np.ndarray:
+    """P_m beta0 / (d_f[n, m] I_f[n]): the coefficient of 1 / delta in (19) divided by I_f[n]."""
+    return s.jammer_powers[None, :] * s.beta0 / (p.d * p.I[:, None])
+
+
+def _rho_tangent(s: Scenario, p: ExpansionPoint) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The affine lower bound rho^l_m of (22) (the uncertainty set's, in (100 m)^2) as (c, g_x, g_y) at q_f."""
+    ell = LENGTH_UNIT
+    jammers, jam, q_f = bounds.uncertainty_set(s), s.jammer_array / ell, p.q / ell
+    return bounds.affine_coefficients(lambda q: jammers.rho_lower_bound(q, q_f, jam, ell), s.N)
+
+
+#: Scenario fields that enter the subproblem only through its parameters: two scenarios that differ
+#: in these alone share one compiled problem (the jammers' positions, powers and radii; the radio's
+#: powers and gains).
+DATA_FIELDS = ("jammers", "P_m", "jammer_radius", "P_s", "noise_dbm_per_hz", "beta0_db")
+
+
+def shape_key(scenario: Scenario, objective: str, bound_height: bool) -> tuple:
+    """What fixes the compiled problem's structure: every scenario field but :data:`DATA_FIELDS`, M, the options.
+
+    N follows from T and dt; the aircraft, channel, kinematics, mass and boundary velocities,
+    the geometry of the source and the flight, and the objective and ``bound_height`` are
+    all in it.
+    """
+    fields = tuple((f.name, getattr(scenario, f.name)) for f in dataclasses.fields(scenario))
+    return (tuple(kv for kv in fields if kv[0] not in DATA_FIELDS), scenario.M, objective, bool(bound_height))
+
+
+#: Compiled subproblems kept per process (per thread, see :func:`compiled`), least recently used
+#: dropped first. The bound of their memory: see :data:`COMPILED_MEMORY_NOTE`.
+COMPILED_CACHE_SIZE = 16
+_COMPILED: OrderedDict = OrderedDict()
+_COMPILED_LOCK = threading.Lock()
+
+
+def compiled(scenario: Scenario, point: ExpansionPoint, objective: str = "ee", bound_height: bool = True) -> Subproblem:
+    """The subproblem (25) at ``point``, reusing this thread's compiled problem of the same shape.
+
+    The algorithms' builder (:func:`ueejam.algorithms.solve_with`): like :func:`build`, but
+    the returned object is shared: the next call of the same shape (:func:`shape_key`) in
+    this thread moves it to its own point, so use it before asking for another. Kept in
+    an LRU of :data:`COMPILED_CACHE_SIZE` problems; each thread has its own entries, so
+    two threads never solve one problem at once.
+    """
+    key = (threading.get_ident(), shape_key(scenario, objective, bound_height))
+    with _COMPILED_LOCK:
+        sp = _COMPILED.pop(key, None)
+    if sp is None:
+        sp = template(scenario, objective, bound_height)
+    with _COMPILED_LOCK:
+        _COMPILED[key] = sp
+        while len(_COMPILED) > COMPILED_CACHE_SIZE:
+            _COMPILED.popitem(last=False)
+    return sp.update(scenario, point)
+
+
+def clear_compiled() -> None:
+    """Forget every compiled subproblem of :func:`compiled` (all threads)."""
+    with _COMPILED_LOCK:
+        _COMPILED.clear()
+
+
+def _delta_k_upper(s: Scenario, v, start_tangent):
     """Delta_K = J/2 (||v[N]||^2 - ||v[1]||^2), made convex (:ref:`erratum-delta-k`).
 
-    ||v[N]||^2 is convex; -||v[1]||^2 is concave and is replaced by minus its tangent at
-    v_f[1], an upper bound that is tight at the expansion point. Fixed boundary
-    velocities make the terms constants. Zero when the mass is 0.
+    ||v[N]||^2 is convex; -||v[1]||^2 is concave and is replaced by minus its tangent
+    V^l[1] at v_f[1] (``start_tangent``, in scaled units), an upper bound that is tight at
+    the expansion point. Fixed boundary velocities make the terms constants. Zero when
+    the mass is 0.
     """
     if s.mass == 0:
         return 0.0
@@ -340,7 +461,7 @@ def _delta_k_upper(s: Scenario, v, v_f: np.ndarray):
     if s.v_start is not None:
         start_sq = float(np.dot(s.v_start, s.v_start))
     else:
-        start_sq = speed_sq_lower_bound(v[0:1], v_f[0:1])[0]
+        start_sq = start_tangent * SPEED_UNIT**2
     return model.kinetic_change(s, start_sq, end_sq)
 
 

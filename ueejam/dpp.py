@@ -1,0 +1,66 @@
+"""The data of a convex subproblem as cvxpy Parameters, each with the function that computes it.
+
+A cvxpy problem whose data are :class:`cvxpy.Parameter` objects, and that uses them only
+in the ways of cvxpy's "disciplined parametrized programming" (DPP: a parameter may
+multiply a variable, never another parameter times a variable), is compiled once; a
+new solve with new parameter values then skips the compilation. The subproblem of
+(25) changes its data at every SCA step (the expansion point's tangents), so each of
+its terms declares here the parameters it needs *and* how their values follow from the
+scenario and the expansion point; :meth:`ParameterSet.assign` recomputes them all.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import cvxpy as cp
+import numpy as np
+
+#: compute(scenario, point) -> one array, or a tuple of arrays (one per parameter of the group).
+Compute = Callable[[Any, Any], Any]
+
+
+class ParameterSet:
+    """cvxpy Parameters grouped with the function that computes their values."""
+
+    def __init__(self) -> None:
+        self._groups: list[tuple[Compute, tuple[cp.Parameter, ...]]] = []
+
+    def add(
+        self,
+        compute: Compute,
+        *shapes: tuple[int, ...] | int,
+        nonneg: bool | tuple[bool, ...] = False,
+        name: str = "",
+    ):
+        """New parameters of the given shapes whose values are ``compute(scenario, point)``.
+
+        Returns the one parameter, or a tuple of them when several shapes are given (then
+        ``compute`` returns a tuple of as many arrays). ``nonneg=True`` (or one flag per
+        shape) declares a parameter nonnegative, which DCP needs where it scales a convex term.
+        """
+        if not shapes:
+            raise ValueError("add needs at least one shape")
+        flags = nonneg if isinstance(nonneg, tuple) else (nonneg,) * len(shapes)
+        params = tuple(
+            cp.Parameter(shape, nonneg=flag, name=f"{name}[{k}]" if len(shapes) > 1 else name or None)
+            for k, (shape, flag) in enumerate(zip(shapes, flags, strict=True))
+        )
+        self._groups.append((compute, params))
+        return params[0] if len(params) == 1 else params
+
+    def assign(self, scenario, point) -> None:
+        """Set every parameter to its value at ``point`` of ``scenario``."""
+        for compute, params in self._groups:
+            values = compute(scenario, point)
+            if len(params) == 1:
+                values = (values,)
+            for param, value in zip(params, values, strict=True):
+                value = np.broadcast_to(np.asarray(value, dtype=float), param.shape)
+                if param.is_nonneg() and np.any(value < 0):
+                    raise ValueError(f"parameter {param.name()} must be >= 0, got a least value {value.min():.3g}")
+                param.value = value
+
+    def __len__(self) -> int:
+        return sum(len(params) for _, params in self._groups)
