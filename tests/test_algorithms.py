@@ -213,6 +213,9 @@ def _set_to_expansion_point(sp, t: ueejam.Trajectory) -> None:
     var["tau"].value = tau
     (w,) = [x for x in sp.problem.variables() if x.name() == "w"]
     w.value = (1 + np.sum(t.a**2, axis=1) / s.g**2) / tau
+    for x in sp.problem.variables():
+        if x.name() == "V^l[1]":  # the tangent of ||v[1]||^2 in Delta_K (mass > 0, free v[1])
+            x.value = np.sum(t.v[0] ** 2) / SPEED_UNIT**2
 
 
 @pytest.mark.parametrize("mass", [0.0, 0.5])

@@ -11,6 +11,8 @@ scenario and the expansion point; :meth:`ParameterSet.assign` recomputes them al
 
 from __future__ import annotations
 
+import threading
+from collections import OrderedDict
 from collections.abc import Callable
 from typing import Any
 
@@ -64,3 +66,40 @@ class ParameterSet:
 
     def __len__(self) -> int:
         return sum(len(params) for _, params in self._groups)
+
+
+class CompiledCache:
+    """A per-process LRU of compiled (parameterised) problems, each thread with entries of its own.
+
+    ``get(key, make)`` returns the object stored under ``key`` for the calling thread, made by
+    ``make()`` when there is none; the least recently used entry goes when there are more than
+    ``size``. Keying by thread means two threads never set one problem's parameters at once.
+    """
+
+    def __init__(self, size: int) -> None:
+        if isinstance(size, bool) or not isinstance(size, int) or size < 1:
+            raise ValueError(f"size must be an integer >= 1, got {size!r}")
+        self.size = size
+        self._entries: OrderedDict = OrderedDict()
+        self._lock = threading.Lock()
+
+    def get(self, key, make: Callable[[], Any]):
+        """The entry of ``key`` in this thread (made now if absent), marked as the most recently used."""
+        key = (threading.get_ident(), key)
+        with self._lock:
+            entry = self._entries.pop(key, None)
+        if entry is None:
+            entry = make()
+        with self._lock:
+            self._entries[key] = entry
+            while len(self._entries) > self.size:
+                self._entries.popitem(last=False)
+        return entry
+
+    def clear(self) -> None:
+        """Drop every entry (all threads)."""
+        with self._lock:
+            self._entries.clear()
+
+    def __len__(self) -> int:
+        return len(self._entries)

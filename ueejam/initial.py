@@ -33,8 +33,11 @@ import numpy as np
 from scipy.optimize import brentq, minimize, minimize_scalar
 
 from . import aircraft, model
+from .dpp import CompiledCache
 from .scenario import Scenario
 from .subproblem import (
+    COMPILED_CACHE_SIZE,
+    COMPILED_CACHES,
     LENGTH_UNIT,
     SPEED_UNIT,
     SolverError,
@@ -119,16 +122,17 @@ def track(scenario: Scenario, q_ref: np.ndarray, v_ref: np.ndarray | None = None
     q_ref = np.asarray(q_ref, dtype=float)
     if q_ref.shape != (s.N, 2):
         raise ValueError(f"q_ref must have shape (N, 2) = ({s.N}, 2), got {q_ref.shape}")
-    q, v, a = trajectory_variables(s.N)
-    con = [c for group in kinematics(s, q, v, a).values() for c in group]
-    objective = cp.Minimize(cp.sum_squares(q - q_ref / LENGTH_UNIT) / s.N)
     what = f"the tracking problem for the {label} start (N={s.N})"
     if s.v_min == 0:  # a UAV that hovers: no speed floor (7), one QP
-        solve_problem(cp.Problem(objective, con), what)
-        return check_feasible(s, Trajectory(*trajectory_values(q, v, a), label=label), f"the {label} start")
+        qp = _tracking_qp(s, floor=False)
+        qp.q_ref.value = q_ref / LENGTH_UNIT
+        solve_problem(qp.problem, what)
+        return check_feasible(s, Trajectory(*trajectory_values(qp.q, qp.v, qp.a), label=label), f"the {label} start")
     if v_ref is None:
-        solve_problem(cp.Problem(objective, con), what + " without the speed floor")
-        v_ref = v.value
+        qp = _tracking_qp(s, floor=False)
+        qp.q_ref.value = q_ref / LENGTH_UNIT
+        solve_problem(qp.problem, what + " without the speed floor")
+        v_ref = qp.v.value
     v_ref = np.array(v_ref, dtype=float)
     if s.v_start is not None:  # a fixed first or last velocity gives the direction of its slot
         v_ref[0] = s.v_start
@@ -137,9 +141,51 @@ def track(scenario: Scenario, q_ref: np.ndarray, v_ref: np.ndarray | None = None
     norms = np.linalg.norm(v_ref, axis=1, keepdims=True)
     if np.any(norms <= 0):
         raise ValueError("v_ref must be nonzero in every slot to give a direction of flight")
-    floor = [cp.sum(cp.multiply(v_ref / norms, v), axis=1) >= s.v_min / SPEED_UNIT]  # inner approximation of (7)
-    solve_problem(cp.Problem(objective, con + floor), what)
-    return check_feasible(s, Trajectory(*trajectory_values(q, v, a), label=label), f"the {label} start")
+    qp = _tracking_qp(s, floor=True)
+    qp.q_ref.value, qp.direction.value = q_ref / LENGTH_UNIT, v_ref / norms
+    solve_problem(qp.problem, what)
+    return check_feasible(s, Trajectory(*trajectory_values(qp.q, qp.v, qp.a), label=label), f"the {label} start")
+
+
+@dataclass(frozen=True, eq=False)
+class _TrackingQP:
+    """The tracking QP of :func:`track` with its reference path (and directions) as cvxpy Parameters."""
+
+    problem: cp.Problem
+    q: cp.Variable
+    v: cp.Variable
+    a: cp.Variable
+    q_ref: cp.Parameter
+    direction: cp.Parameter | None
+
+
+def _tracking_key(s: Scenario, floor: bool) -> tuple:
+    """What fixes the tracking QP: the kinematics' fields (eqs. (1)-(6)), v_min for the floor, and the floor."""
+    fields = ("T", "dt", "kinematics", "start", "end", "a_max", "v_max", "v_start", "v_end")
+    return (*(getattr(s, f) for f in fields), s.v_min if floor else None, floor)
+
+
+def _tracking_qp(s: Scenario, floor: bool) -> _TrackingQP:
+    """This thread's compiled tracking QP of ``s``'s kinematics (:data:`TRACKING`), its parameters to be set."""
+    return TRACKING.get(_tracking_key(s, floor), lambda: _make_tracking_qp(s, floor))
+
+
+def _make_tracking_qp(s: Scenario, floor: bool) -> _TrackingQP:
+    """min sum_n ||q[n] - q_ref[n]||^2 / N s.t. (1)-(6) [and u[n]^T v[n] >= v_min], q_ref and u Parameters."""
+    q, v, a = trajectory_variables(s.N)
+    con = [c for group in kinematics(s, q, v, a).values() for c in group]
+    q_ref = cp.Parameter((s.N, 2), name="q_ref")
+    direction = None
+    if floor:
+        direction = cp.Parameter((s.N, 2), name="u")
+        con.append(cp.sum(cp.multiply(direction, v), axis=1) >= s.v_min / SPEED_UNIT)  # inner approximation of (7)
+    problem = cp.Problem(cp.Minimize(cp.sum_squares(q - q_ref) / s.N), con)
+    return _TrackingQP(problem, q, v, a, q_ref, direction)
+
+
+#: The compiled tracking QPs, one per kinematics (and floor), least recently used dropped first.
+TRACKING = CompiledCache(COMPILED_CACHE_SIZE)
+COMPILED_CACHES.append(TRACKING)
 
 
 def _tangent_angle(c: np.ndarray, r: float, p: np.ndarray, leaving: bool, turn: float = 1.0) -> float:

@@ -25,14 +25,13 @@ import dataclasses
 import threading
 import time
 import warnings
-from collections import OrderedDict
 from dataclasses import dataclass, field
 
 import cvxpy as cp
 import numpy as np
 
 from . import aircraft, bounds, conic, model
-from .dpp import ParameterSet
+from .dpp import CompiledCache, ParameterSet
 from .scenario import Scenario
 
 LENGTH_UNIT = 100.0  # m: squared distances are in units of (100 m)^2 (errata: erratum-numerics)
@@ -80,7 +79,9 @@ def solve_problem(problem: cp.Problem, what: str, **options) -> float:
     try:
         with warnings.catch_warnings():  # cvxpy warns of an inaccurate solution; we raise instead
             warnings.filterwarnings("ignore", message="Solution may be inaccurate", category=UserWarning)
-            problem.solve(solver=conic.SOLVER, **{**SOLVER_OPTIONS, **options})
+            # warm_start=False: a new Clarabel solver for every solve, so that a result does not depend on
+            # what the same compiled problem solved before (Clarabel's data update differs in the 9th digit)
+            problem.solve(solver=conic.SOLVER, **{"warm_start": False, **SOLVER_OPTIONS, **options})
     except cp.error.SolverError as exc:
         raise SolverError(f"{SOLVER} failed on {what}: {exc}", "solver_error") from exc
     SOLVE_COUNTER.solves += 1
@@ -413,11 +414,13 @@ def shape_key(scenario: Scenario, objective: str, bound_height: bool) -> tuple:
     return (tuple(kv for kv in fields if kv[0] not in DATA_FIELDS), scenario.M, objective, bool(bound_height))
 
 
-#: Compiled subproblems kept per process (per thread, see :func:`compiled`), least recently used
-#: dropped first. The bound of their memory: see :data:`COMPILED_MEMORY_NOTE`.
+#: Compiled subproblems kept per process, least recently used dropped first (each thread has its own,
+#: see :class:`ueejam.dpp.CompiledCache`). The largest, Table I's case 4 at N = 400 and M = 3, holds
+#: about 25 MB (its parameter tensor and cvxpy's compiled data, measured by ``python -m benchmarks
+#: compile``), so the cache stays below 16 x 25 MB = 400 MB; the explorer's problems (N <= 150) take
+#: a few MB each.
 COMPILED_CACHE_SIZE = 16
-_COMPILED: OrderedDict = OrderedDict()
-_COMPILED_LOCK = threading.Lock()
+COMPILED = CompiledCache(COMPILED_CACHE_SIZE)
 
 
 def compiled(scenario: Scenario, point: ExpansionPoint, objective: str = "ee", bound_height: bool = True) -> Subproblem:
@@ -426,25 +429,22 @@ def compiled(scenario: Scenario, point: ExpansionPoint, objective: str = "ee", b
     The algorithms' builder (:func:`ueejam.algorithms.solve_with`): like :func:`build`, but
     the returned object is shared: the next call of the same shape (:func:`shape_key`) in
     this thread moves it to its own point, so use it before asking for another. Kept in
-    an LRU of :data:`COMPILED_CACHE_SIZE` problems; each thread has its own entries, so
-    two threads never solve one problem at once.
+    :data:`COMPILED`, an LRU of :data:`COMPILED_CACHE_SIZE` problems.
     """
-    key = (threading.get_ident(), shape_key(scenario, objective, bound_height))
-    with _COMPILED_LOCK:
-        sp = _COMPILED.pop(key, None)
-    if sp is None:
-        sp = template(scenario, objective, bound_height)
-    with _COMPILED_LOCK:
-        _COMPILED[key] = sp
-        while len(_COMPILED) > COMPILED_CACHE_SIZE:
-            _COMPILED.popitem(last=False)
+    key = shape_key(scenario, objective, bound_height)
+    sp = COMPILED.get(key, lambda: template(scenario, objective, bound_height))
     return sp.update(scenario, point)
 
 
 def clear_compiled() -> None:
-    """Forget every compiled subproblem of :func:`compiled` (all threads)."""
-    with _COMPILED_LOCK:
-        _COMPILED.clear()
+    """Forget every compiled problem of :func:`compiled` and of the tracking QPs (all threads)."""
+    for cache in COMPILED_CACHES:
+        cache.clear()
+
+
+#: Every cache of compiled problems (:func:`clear_compiled` empties them; the tracking QPs of
+#: :mod:`ueejam.initial` add theirs).
+COMPILED_CACHES: list[CompiledCache] = [COMPILED]
 
 
 def _delta_k_upper(s: Scenario, v, start_tangent):
