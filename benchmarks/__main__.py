@@ -1,6 +1,10 @@
-"""``python -m benchmarks {solver,explorer,robust,channel,rotary,classroom}``: ueejam's benchmarks (from the root).
+"""``python -m benchmarks {solver,compile,explorer,robust,channel,rotary,classroom}``: ueejam's benchmarks.
+
+Run from the root of the repository.
 
 - solver: Table I's 12 runs, our strategy against the straightforward one (:mod:`benchmarks.solver`)
+- compile: where a cold solve's time goes (Clarabel, cvxpy's compilation, the rest), Table I from the CLI and
+  the explorer's re-solve, this tree against a base tree in one run (:mod:`benchmarks.compile`)
 - explorer: the classroom explorer's re-solve after small changes
 - robust: a robust Max-EE solve (jammers within disks) against today's; with --channel, under a LoS/NLoS channel
   against free space
@@ -30,6 +34,13 @@ def _solver(args) -> int:
     from .solver import run_bench
 
     return run_bench(jobs=args.jobs, large=not args.skip_large)
+
+
+def _compile(args) -> int:
+    from .compile import RECORD, run_bench_compile
+
+    record = None if args.record is None else (Path(args.record) if args.record else RECORD)
+    return run_bench_compile(args.base, jobs=args.jobs, changes=args.changes, repeat=args.repeat, record=record)
 
 
 def _explorer(args) -> int:
@@ -124,6 +135,21 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--jobs", type=positive_int, default=None, help="parallel processes for ours (default: all cores)")
     p.add_argument("--skip-large", action="store_true", help="skip the N = 400, M = 3 per-run figures")
     p.set_defaults(func=_solver)
+
+    p = sub.add_parser("compile", help="a cold solve's time in parts, Table I and the explorer: this tree vs a base")
+    p.add_argument("--base", required=True, help="a worktree of the commit to compare against (e.g. 93138c5)")
+    p.add_argument("--jobs", type=positive_int, default=1, help="processes of the Table I run (default 1)")
+    p.add_argument("--changes", type=positive_int, default=12, help="the explorer's small changes (default 12)")
+    p.add_argument("--repeat", type=positive_int, default=3, help="cold solves of each case and tree (default 3)")
+    p.add_argument(
+        "--record",
+        nargs="?",
+        const="",
+        default=None,
+        metavar="PATH",
+        help="keep the figures in PATH (default: benchmarks/results/compile-bench.json, which the book shows)",
+    )
+    p.set_defaults(func=_compile)
 
     p = sub.add_parser("explorer", help="time the classroom explorer's re-solve after small changes")
     p.add_argument("--changes", type=positive_int, default=12, help="number of small changes (default 12)")

@@ -84,6 +84,10 @@ def solve_problem(problem: cp.Problem, what: str, **options) -> float:
             problem.solve(solver=conic.SOLVER, **{"warm_start": False, **SOLVER_OPTIONS, **options})
     except cp.error.SolverError as exc:
         raise SolverError(f"{SOLVER} failed on {what}: {exc}", "solver_error") from exc
+    finally:
+        # cvxpy keeps the last Clarabel solver (its factorisation: about 17 MB at N = 400, M = 3) for a warm
+        # start, which warm_start=False never uses; a compiled problem kept for reuse should not hold it
+        getattr(problem, "_solver_cache", {}).clear()
     SOLVE_COUNTER.solves += 1
     SOLVE_COUNTER.solver_time += float(problem.solver_stats.solve_time or 0.0)
     if problem.status != cp.OPTIMAL:
@@ -415,10 +419,10 @@ def shape_key(scenario: Scenario, objective: str, bound_height: bool) -> tuple:
 
 
 #: Compiled subproblems kept per process, least recently used dropped first (each thread has its own,
-#: see :class:`ueejam.dpp.CompiledCache`). The largest, Table I's case 4 at N = 400 and M = 3, holds
-#: about 25 MB (its parameter tensor and cvxpy's compiled data, measured by ``python -m benchmarks
-#: compile``), so the cache stays below 16 x 25 MB = 400 MB; the explorer's problems (N <= 150) take
-#: a few MB each.
+#: see :class:`ueejam.dpp.CompiledCache`). Each holds its parameter tensor and cvxpy's compiled data:
+#: about 5 MB of resident memory for the largest, Table I's case 4 at N = 400 and M = 3 (measured by
+#: ``python -m benchmarks compile``), so the 16 stay below 100 MB, and the tracking QPs of
+#: :mod:`ueejam.initial` (16 more, of the kinematics alone) below that again.
 COMPILED_CACHE_SIZE = 16
 COMPILED = CompiledCache(COMPILED_CACHE_SIZE)
 

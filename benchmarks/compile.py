@@ -1,0 +1,313 @@
+"""``python -m benchmarks compile``: where a cold solve's time goes, this tree against a base tree, in one run.
+
+Three comparisons, each run in fresh processes, one tree after the other, and the host
+gauge (:mod:`benchmarks.host`) beside each:
+
+1. Table I's cases 1 and 4, Max EE, cold (no result cache; a fresh process whose only
+   earlier solve is a 10-slot warm-up of the imports): the wall of ``ueejam.solve``, the
+   seconds inside Clarabel's ``solve()`` (its own clock, ``solver_stats.solve_time``), in
+   Clarabel's setup (the rest of cvxpy's ``solve_via_data``: the new solver object and its
+   factorisation's analysis), in cvxpy's compilation (``get_problem_data`` of a problem
+   whose compiled form it does not hold yet) and in its parameter path (``get_problem_data``
+   of one it does: the parameters into the solver's matrices), and the rest (the starts'
+   construction, the model's evaluation, the algorithms' bookkeeping).
+2. Table I from the command line, cold: ``python -m ueejam table1 --no-cache``.
+3. The classroom explorer's re-solve after small changes: ``python -m benchmarks explorer``.
+
+And, in this process, the memory one compiled subproblem holds (Table I's case 4, N = 400,
+M = 3): the bound of :data:`ueejam.subproblem.COMPILED_CACHE_SIZE`.
+
+``--record`` keeps the figures in :data:`RECORD` (the book's performance page reads them).
+The base tree is a worktree of the commit to compare against, e.g. ``git worktree add
+../wt-base 93138c5``; its own ``ueejam`` and ``benchmarks`` are the ones run.
+"""
+
+from __future__ import annotations
+
+import gc
+import json
+import os
+import platform
+import re
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from .host import host_loop_s
+
+ROOT = Path(__file__).resolve().parents[1]
+#: Where ``--record`` keeps the run (the book's performance page reads it).
+RECORD = ROOT / "benchmarks" / "results" / "compile-bench.json"
+#: Table I's cases of the breakdown (the issue's: the smallest and the largest).
+CASES = (1, 4)
+#: The parts of a solve's wall time, in the order printed.
+PARTS = ("clarabel", "setup", "compile", "parameters", "rest")
+PART_LABELS = {
+    "clarabel": "Clarabel solve()",
+    "setup": "Clarabel setup",
+    "compile": "cvxpy compile",
+    "parameters": "cvxpy parameters",
+    "rest": "rest",
+}
+
+# The worker runs in a fresh interpreter with the tree's ueejam first on the path; it uses only what
+# both trees have (ueejam.solve, ueejam.paper_case) and wraps cvxpy's own methods to time them.
+WORKER = r"""
+import json, sys, time
+import cvxpy as cp
+from cvxpy.reductions.solvers.conic_solvers.clarabel_conif import CLARABEL
+import ueejam
+
+case = int(sys.argv[1])
+ueejam.solve(ueejam.paper_case(1, T=20.0, dt=2.0), "max-ee", cache=False)  # imports, first compile
+clock = dict(compile=0.0, parameters=0.0, via_data=0.0, compiles=0)
+get_data, via_data = cp.Problem.get_problem_data, CLARABEL.solve_via_data
+
+def timed_get_data(self, *args, **kwargs):
+    fresh = self._cache.param_prog is None
+    t0 = time.perf_counter()
+    try:
+        return get_data(self, *args, **kwargs)
+    finally:
+        clock["compile" if fresh else "parameters"] += time.perf_counter() - t0
+        clock["compiles"] += fresh
+
+def timed_via_data(self, *args, **kwargs):
+    t0 = time.perf_counter()
+    try:
+        return via_data(self, *args, **kwargs)
+    finally:
+        clock["via_data"] += time.perf_counter() - t0
+
+cp.Problem.get_problem_data, CLARABEL.solve_via_data = timed_get_data, timed_via_data
+t0 = time.perf_counter()
+sol = ueejam.solve(ueejam.paper_case(case), "max-ee", cache=False)
+wall = time.perf_counter() - t0
+print(json.dumps(dict(
+    wall=wall, clarabel=sol.total_solver_time, setup=clock["via_data"] - sol.total_solver_time,
+    compile=clock["compile"], parameters=clock["parameters"], compiles=clock["compiles"],
+    solves=sol.total_solves, ee=sol.metrics.table1_energy_efficiency, module=ueejam.__file__,
+)))
+"""
+
+
+def _env(tree: Path) -> dict:
+    """The environment of a run of ``tree``: its code first on the path, no result cache."""
+    return {**os.environ, "PYTHONPATH": str(tree), "UEEJAM_CACHE_DIR": ""}
+
+
+def _run(tree: Path, args: list[str], timeout: float = 1800) -> tuple[str, float]:
+    """Run ``python args`` in ``tree``; (stdout, wall seconds). RuntimeError with its stderr if it fails."""
+    t0 = time.perf_counter()
+    done = subprocess.run(
+        [sys.executable, *args], cwd=tree, env=_env(tree), capture_output=True, text=True, timeout=timeout
+    )
+    wall = time.perf_counter() - t0
+    if done.returncode != 0:
+        raise RuntimeError(f"{' '.join(args[:3])} in {tree} failed:\n{done.stderr[-2000:]}")
+    return done.stdout, wall
+
+
+def breakdown(tree: Path, case: int) -> dict:
+    """One cold Max-EE solve of Table I's ``case`` by ``tree``'s code in a fresh process, its time in parts."""
+    out, _ = _run(tree, ["-c", WORKER, str(case)])
+    row = json.loads(out.strip().splitlines()[-1])
+    if not str(row.pop("module")).startswith(str(tree)):
+        raise RuntimeError(f"the worker for {tree} imported another ueejam")
+    row["rest"] = row["wall"] - sum(row[p] for p in PARTS[:-1])
+    row["share"] = row["clarabel"] / row["wall"]
+    return row
+
+
+def _median_row(rows: list[dict]) -> dict:
+    """The run of median wall among ``rows`` (its parts add up), with every run's wall and share kept."""
+    ordered = sorted(rows, key=lambda r: r["wall"])
+    row = dict(ordered[len(ordered) // 2])
+    row["walls"] = [r["wall"] for r in rows]
+    row["shares"] = [r["share"] for r in rows]
+    return row
+
+
+def table1_cli(tree: Path, jobs: int) -> float:
+    """Seconds of ``python -m ueejam table1 --no-cache`` by ``tree``'s code (a new process, so cold)."""
+    with tempfile.TemporaryDirectory(prefix="ueejam-table1-") as out:
+        _, wall = _run(tree, ["-m", "ueejam", "table1", "--no-cache", "--jobs", str(jobs), "--out", out])
+    return wall
+
+
+def explorer(tree: Path, changes: int) -> dict:
+    """The median and worst re-solve of ``python -m benchmarks explorer`` by ``tree``'s code."""
+    out, _ = _run(tree, ["-m", "benchmarks", "explorer", "--changes", str(changes)])
+    found = re.search(r"re-solve over \d+ changes: median ([\d.]+) s, worst ([\d.]+) s", out)
+    first = re.search(r"first \(cold\) solve of \d+ algorithms ([\d.]+) s", out)
+    if not found or not first:
+        raise RuntimeError(f"no re-solve figures in the explorer benchmark of {tree}:\n{out[-1000:]}")
+    return dict(median_s=float(found[1]), worst_s=float(found[2]), first_s=float(first[1]))
+
+
+def compiled_memory(copies: int = 3) -> dict:
+    """Memory of ``copies`` compiled subproblems of Table I's case 4 (N = 400 + k, M = 3), each solved once.
+
+    ``traced_mb``: Python's allocations per problem (tracemalloc: the parameter tensor, cvxpy's
+    compiled data); ``rss_mb``: the process's resident memory per problem, beyond the first.
+    """
+    import tracemalloc
+
+    import psutil
+
+    import ueejam
+    from ueejam.subproblem import ExpansionPoint, clear_compiled, compiled
+
+    def one(k: int) -> None:
+        s = ueejam.paper_case(4, T=ueejam.paper_case(4).T + k * 0.5)
+        line = ueejam.straight_line(s)
+        compiled(s, ExpansionPoint.at(s, line.q, line.v)).solve(3.0)
+
+    clear_compiled()
+    one(copies)  # allocator warm-up, then dropped
+    clear_compiled()
+    gc.collect()
+    proc = psutil.Process()
+    tracemalloc.start()
+    rss = []
+    for k in range(copies):
+        one(k)
+        gc.collect()
+        rss.append(proc.memory_info().rss)
+    traced = tracemalloc.get_traced_memory()[0]
+    tracemalloc.stop()
+    clear_compiled()
+    return dict(problems=copies, traced_mb=traced / copies / 1e6, rss_mb=(rss[-1] - rss[0]) / max(copies - 1, 1) / 1e6)
+
+
+#: Alternatives of item 3 of issue 31, each a change to one solve of the case-4 subproblem (label, change).
+ALTERNATIVES = (
+    ("the project's settings", {}),
+    ("Clarabel: direct_solve_method='faer'", {"direct_solve_method": "faer"}),
+    ("Clarabel: equilibrate_enable=False", {"equilibrate_enable": False}),
+    ("Clarabel: presolve_enable=False", {"presolve_enable": False}),
+    ("Clarabel: its data update (warm_start=True)", {"warm_start": True}),
+    ("without (21), implied by (19)'s 1/delta", "drop (21)"),
+)
+
+
+def alternatives(repeat: int = 3) -> list[dict]:
+    """Clarabel's time (median of ``repeat``), iterations and optimum for each of :data:`ALTERNATIVES`.
+
+    On the subproblem (25) of Table I's case 4 at the straight line (N = 400, M = 3), lambda = 3;
+    ``value_change`` is the optimum's relative change from the project's settings.
+    """
+    import statistics
+
+    import cvxpy as cp
+
+    import ueejam
+    from ueejam.subproblem import ExpansionPoint, build, solve_problem
+
+    s = ueejam.paper_case(4)
+    line = ueejam.straight_line(s)
+    sp = build(s, ExpansionPoint.at(s, line.q, line.v))
+    sp.lam.value = 3.0
+    rows, reference = [], None
+    for label, change in ALTERNATIVES:
+        problem, options = sp.problem, change
+        if change == "drop (21)":
+            kept = [c for key, group in sp.constraints.items() if key != "(21)" for c in group]
+            problem, options = cp.Problem(sp.problem.objective, kept), {}
+        times = []
+        for _ in range(repeat):
+            solve_problem(problem, label, **options)
+            times.append(problem.solver_stats.solve_time)
+        reference = problem.value if reference is None else reference
+        rows.append(
+            dict(
+                label=label,
+                clarabel_s=statistics.median(times),
+                iterations=problem.solver_stats.num_iters,
+                value_change=problem.value / reference - 1,
+            )
+        )
+    return rows
+
+
+def _git_head(tree: Path) -> str:
+    done = subprocess.run(["git", "-C", str(tree), "rev-parse", "--short", "HEAD"], capture_output=True, text=True)
+    return done.stdout.strip() or "unknown"
+
+
+def run_bench_compile(base: Path, jobs: int = 1, changes: int = 12, repeat: int = 3, record: Path | None = None) -> int:
+    """Run the three comparisons, the memory figure and the alternatives, print them with the gauge; returns 0."""
+    base = Path(base).resolve()
+    if not (base / "ueejam" / "__init__.py").exists():
+        raise ValueError(f"base must be a worktree of ueejam (with ueejam/__init__.py), got {base}")
+    trees = {"new": ROOT, "base": base}
+    heads = {name: _git_head(tree) for name, tree in trees.items()}
+    print(f"trees: new = {ROOT} ({heads['new']}), base = {base} ({heads['base']}); {os.cpu_count()} cores\n")
+    gauges, cases = [host_loop_s()], {}
+    head = f"{'case':>4} {'tree':<5}{'wall':>7}" + "".join(f"{PART_LABELS[p]:>18}" for p in PARTS)
+    print(f"1. Max EE, cold, the median of {repeat} runs of each tree, taken in turn (s; share of the wall)\n" + head)
+    for case in CASES:
+        runs = {name: [] for name in trees}
+        for _ in range(repeat):
+            for name, tree in trees.items():
+                runs[name].append(breakdown(tree, case))
+        for name in trees:
+            row = _median_row(runs[name])
+            cases.setdefault(str(case), {})[name] = row
+            parts = "".join(f"{row[p]:>9.2f} ({row[p] / row['wall']:>4.0%})  " for p in PARTS)
+            print(f"{case:>4} {name:<5}{row['wall']:>7.2f}{parts}")
+        new, old = cases[str(case)]["new"], cases[str(case)]["base"]
+        print(
+            f"     case {case}: Clarabel's share {old['share']:.0%} -> {new['share']:.0%}; wall "
+            f"{old['wall'] / new['wall']:.2f}x faster; {new['compiles']} compilations (base {old['compiles']}); "
+            f"EE {new['ee']:.6f} (base {old['ee']:.6f})"
+        )
+    gauges.append(host_loop_s())
+    cli = {name: table1_cli(tree, jobs) for name, tree in trees.items()}
+    print(
+        f"\n2. Table I from the CLI, cold (--no-cache --jobs {jobs}): new {cli['new']:.1f} s, "
+        f"base {cli['base']:.1f} s, {cli['base'] / cli['new']:.2f}x faster"
+    )
+    gauges.append(host_loop_s())
+    exp = {name: explorer(tree, changes) for name, tree in trees.items()}
+    print(
+        f"\n3. explorer re-solve over {changes} changes: median new {exp['new']['median_s']:.2f} s, base "
+        f"{exp['base']['median_s']:.2f} s ({exp['base']['median_s'] / exp['new']['median_s']:.2f}x); worst new "
+        f"{exp['new']['worst_s']:.2f} s, base {exp['base']['worst_s']:.2f} s; first (cold) new "
+        f"{exp['new']['first_s']:.2f} s, base {exp['base']['first_s']:.2f} s"
+    )
+    gauges.append(host_loop_s())
+    memory = compiled_memory()
+    print(
+        f"\n4. one compiled subproblem of Table I's case 4 (N = 400, M = 3): {memory['traced_mb']:.1f} MB of Python "
+        f"allocations, {memory['rss_mb']:.1f} MB of resident memory"
+    )
+    gauges.append(host_loop_s())
+    alts = alternatives()
+    print("\n5. one solve of the case-4 subproblem (N = 400, M = 3) with the alternatives of item 3:")
+    for row in alts:
+        print(
+            f"   {row['label']:<46} Clarabel {row['clarabel_s']:.3f} s, {row['iterations']} iterations, "
+            f"optimum {row['value_change']:+.1e}"
+        )
+    print("\nhost gauge before and after each part (s): " + ", ".join(f"{g:.2f}" for g in gauges))
+    if record is not None:
+        data = dict(
+            host_loop_s=gauges,
+            host=dict(cores=os.cpu_count(), python=platform.python_version(), machine=platform.machine()),
+            commits=heads,
+            date=time.strftime("%Y-%m-%d", time.gmtime()),
+            jobs=jobs,
+            repeat=repeat,
+            cases=cases,
+            table1_cli_s=cli,
+            explorer=dict(changes=changes, **exp),
+            compiled_memory=memory,
+            alternatives=alts,
+        )
+        record.parent.mkdir(parents=True, exist_ok=True)
+        record.write_text(json.dumps(data, indent=1) + "\n")
+        print(f"recorded in {record}")
+    return 0
