@@ -35,11 +35,13 @@ import tempfile
 import time
 from pathlib import Path
 
+from ueejam.dpp import COMPILE_RECORD
+
 from .host import host_loop_s
 
 ROOT = Path(__file__).resolve().parents[1]
 #: Where ``--record`` keeps the run (the book's performance page reads it).
-RECORD = ROOT / "benchmarks" / "results" / "compile-bench.json"
+RECORD = COMPILE_RECORD
 #: Table I's cases of the breakdown (the issue's: the smallest and the largest).
 CASES = (1, 4)
 #: The parts of a solve's wall time, in the order printed.

@@ -9,6 +9,12 @@ problem
 over Theta = {q, v, a, L, I, tau, d_m}, with lambda a cvxpy Parameter so Dinkelbach's
 inner loop re-solves the same problem.
 
+Compiled once (:ref:`performance`). The expansion point's data (the tangents of (15),
+(16) and (22), the slack values, each jammer's worst point) and the jammers' positions
+and powers are cvxpy Parameters too, so the problem is DPP: :func:`template` builds it
+for a shape, :meth:`Subproblem.update` moves it to a point, and :func:`compiled` keeps
+one per shape (:func:`shape_key`) for the algorithms, so that cvxpy compiles it once.
+
 Units (:ref:`erratum-numerics`). In SI units the data span 20 orders of magnitude (gains
 near 1e-10, squared distances near 1e6) and the interior-point solver stalls. So the
 solver works in scaled units: lengths in 100 m (squared distances in (100 m)^2), time in
@@ -38,7 +44,10 @@ LENGTH_UNIT = 100.0  # m: squared distances are in units of (100 m)^2 (errata: e
 TIME_UNIT = 10.0  # s: velocities are in units of 10 m/s and accelerations of 1 m/s^2
 SPEED_UNIT = LENGTH_UNIT / TIME_UNIT
 ACCEL_UNIT = LENGTH_UNIT / TIME_UNIT**2
-SOLVER = "CLARABEL"  # the solver's name; solves go through its interface of ueejam.conic (the same Clarabel)
+SOLVER_NAME = "CLARABEL"
+#: The solver of every solve: cvxpy's Clarabel interface with the fast cone ordering of :mod:`ueejam.conic`
+#: (pass it as ``solver=`` to cvxpy's ``solve`` or ``get_problem_data`` of a subproblem).
+SOLVER = conic.SOLVER
 #: Clarabel's stopping tolerances. Its defaults (1e-8) are at the edge of what double
 #: precision reaches on these problems: half the Max-Throughput subproblems of Table I's
 #: case 4, and some with four or five jammers even at 1e-7, ended "optimal_inaccurate",
@@ -81,9 +90,9 @@ def solve_problem(problem: cp.Problem, what: str, **options) -> float:
             warnings.filterwarnings("ignore", message="Solution may be inaccurate", category=UserWarning)
             # warm_start=False: a new Clarabel solver for every solve, so that a result does not depend on
             # what the same compiled problem solved before (Clarabel's data update differs in the 9th digit)
-            problem.solve(solver=conic.SOLVER, **{"warm_start": False, **SOLVER_OPTIONS, **options})
+            problem.solve(solver=SOLVER, **{"warm_start": False, **SOLVER_OPTIONS, **options})
     except cp.error.SolverError as exc:
-        raise SolverError(f"{SOLVER} failed on {what}: {exc}", "solver_error") from exc
+        raise SolverError(f"{SOLVER_NAME} failed on {what}: {exc}", "solver_error") from exc
     finally:
         # cvxpy keeps the last Clarabel solver (its factorisation: about 17 MB at N = 400, M = 3) for a warm
         # start, which warm_start=False never uses; a compiled problem kept for reuse should not hold it
@@ -91,7 +100,7 @@ def solve_problem(problem: cp.Problem, what: str, **options) -> float:
     SOLVE_COUNTER.solves += 1
     SOLVE_COUNTER.solver_time += float(problem.solver_stats.solve_time or 0.0)
     if problem.status != cp.OPTIMAL:
-        raise SolverError(f"{SOLVER} ended {what} with status {problem.status!r}, not 'optimal'", problem.status)
+        raise SolverError(f"{SOLVER_NAME} ended {what} with status {problem.status!r}, not 'optimal'", problem.status)
     return time.perf_counter() - t0
 
 
