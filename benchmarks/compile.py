@@ -140,13 +140,42 @@ def table1_cli(tree: Path, jobs: int) -> float:
 
 
 def explorer(tree: Path, changes: int) -> dict:
-    """The median and worst re-solve of ``python -m benchmarks explorer`` by ``tree``'s code."""
+    """The median and worst re-solve of ``python -m benchmarks explorer`` by ``tree``'s code, and its slowest change."""
     out, _ = _run(tree, ["-m", "benchmarks", "explorer", "--changes", str(changes)])
     found = re.search(r"re-solve over \d+ changes: median ([\d.]+) s, worst ([\d.]+) s", out)
     first = re.search(r"first \(cold\) solve of \d+ algorithms ([\d.]+) s", out)
-    if not found or not first:
+    # each change's line: its number, its name in 22 columns, then the solve and render seconds
+    rows = re.findall(r"^\s*\d+  (.{22})\s*([\d.]+)\s+([\d.]+)", out, flags=re.MULTILINE)
+    if not found or not first or not rows:
         raise RuntimeError(f"no re-solve figures in the explorer benchmark of {tree}:\n{out[-1000:]}")
-    return dict(median_s=float(found[1]), worst_s=float(found[2]), first_s=float(first[1]))
+    slowest = max(rows, key=lambda r: float(r[1]))[0].strip()
+    return dict(median_s=float(found[1]), worst_s=float(found[2]), first_s=float(first[1]), slowest=slowest)
+
+
+def cone_ordering() -> dict:
+    """The first compilation of the case-4 subproblem (N = 400, M = 3) with cvxpy's cone ordering and with ours.
+
+    Also the size of cvxpy's parameter map: variables x parameters, the column count of
+    the sparse product cvxpy's ordering takes.
+    """
+    import cvxpy as cp
+
+    import ueejam
+    from ueejam.subproblem import SOLVER, ExpansionPoint, build
+
+    s = ueejam.paper_case(4)
+    line = ueejam.straight_line(s)
+    out = {}
+    for name, solver in (("ours", SOLVER), ("cvxpy", cp.CLARABEL)):
+        sp = build(s, ExpansionPoint.at(s, line.q, line.v))
+        sp.lam.value = 3.0
+        t0 = time.perf_counter()
+        sp.problem.get_problem_data(solver)
+        out[f"{name}_s"] = time.perf_counter() - t0
+    prog = sp.problem._cache.param_prog
+    out.update(variables=int(prog.x.size), parameters=int(prog.total_param_size))
+    out["columns"] = (out["variables"] + 1) * (out["parameters"] + 1)
+    return out
 
 
 def compiled_memory(copies: int = 3) -> dict:
@@ -294,6 +323,13 @@ def run_bench_compile(base: Path, jobs: int = 1, changes: int = 12, repeat: int 
             f"   {row['label']:<46} Clarabel {row['clarabel_s']:.3f} s, {row['iterations']} iterations, "
             f"optimum {row['value_change']:+.1e}"
         )
+    gauges.append(host_loop_s())
+    cones = cone_ordering()
+    print(
+        f"\n6. the first compilation of the case-4 subproblem: {cones['ours_s']:.2f} s with ueejam.conic's cone "
+        f"ordering, {cones['cvxpy_s']:.2f} s with cvxpy's ({cones['variables']} variables x {cones['parameters']} "
+        f"parameters: a product with {cones['columns']:.2e} columns)"
+    )
     print("\nhost gauge before and after each part (s): " + ", ".join(f"{g:.2f}" for g in gauges))
     if record is not None:
         data = dict(
@@ -308,6 +344,7 @@ def run_bench_compile(base: Path, jobs: int = 1, changes: int = 12, repeat: int 
             explorer=dict(changes=changes, **exp),
             compiled_memory=memory,
             alternatives=alts,
+            cone_ordering=cones,
         )
         record.parent.mkdir(parents=True, exist_ok=True)
         record.write_text(json.dumps(data, indent=1) + "\n")
