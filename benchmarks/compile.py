@@ -224,11 +224,13 @@ ALTERNATIVES = (
 )
 
 
-def alternatives(repeat: int = 3) -> list[dict]:
-    """Clarabel's time (median of ``repeat``), iterations and optimum for each of :data:`ALTERNATIVES`.
+def alternatives(repeat: int = 5) -> list[dict]:
+    """Clarabel's time (median of ``repeat`` rounds), iterations and optimum for each of :data:`ALTERNATIVES`.
 
-    On the subproblem (25) of Table I's case 4 at the straight line (N = 400, M = 3), lambda = 3;
-    ``value_change`` is the optimum's relative change from the project's settings.
+    On the subproblem (25) of Table I's case 4 at the straight line (N = 400, M = 3), lambda = 3.
+    Each round solves every alternative once, in turn, so that the machine's changing load
+    falls on all of them alike. ``value_change`` is the optimum's relative change from the
+    project's settings.
     """
     import statistics
 
@@ -241,26 +243,30 @@ def alternatives(repeat: int = 3) -> list[dict]:
     line = ueejam.straight_line(s)
     sp = build(s, ExpansionPoint.at(s, line.q, line.v))
     sp.lam.value = 3.0
-    rows, reference = [], None
+    runs = []
     for label, change in ALTERNATIVES:
-        problem, options = sp.problem, change
         if change == "drop (21)":
             kept = [c for key, group in sp.constraints.items() if key != "(21)" for c in group]
-            problem, options = cp.Problem(sp.problem.objective, kept), {}
-        times = []
-        for _ in range(repeat):
+            runs.append((label, cp.Problem(sp.problem.objective, kept), {}))
+        else:
+            runs.append((label, sp.problem, change))
+    times: dict[str, list[float]] = {label: [] for label, _, _ in runs}
+    values, iterations = {}, {}
+    for _ in range(repeat):
+        for label, problem, options in runs:
             solve_problem(problem, label, **options)
-            times.append(problem.solver_stats.solve_time)
-        reference = problem.value if reference is None else reference
-        rows.append(
-            dict(
-                label=label,
-                clarabel_s=statistics.median(times),
-                iterations=problem.solver_stats.num_iters,
-                value_change=problem.value / reference - 1,
-            )
+            times[label].append(problem.solver_stats.solve_time)
+            values[label], iterations[label] = problem.value, problem.solver_stats.num_iters
+    reference = values[runs[0][0]]
+    return [
+        dict(
+            label=label,
+            clarabel_s=statistics.median(times[label]),
+            iterations=iterations[label],
+            value_change=values[label] / reference - 1,
         )
-    return rows
+        for label, _, _ in runs
+    ]
 
 
 def _git_head(tree: Path) -> str:
@@ -317,7 +323,7 @@ def run_bench_compile(base: Path, jobs: int = 1, changes: int = 12, repeat: int 
     )
     gauges.append(host_loop_s())
     alts = alternatives()
-    print("\n5. one solve of the case-4 subproblem (N = 400, M = 3) with the alternatives of item 3:")
+    print("\n5. the case-4 subproblem (N = 400, M = 3) with the alternatives of item 3 (median of 5 rounds):")
     for row in alts:
         print(
             f"   {row['label']:<46} Clarabel {row['clarabel_s']:.3f} s, {row['iterations']} iterations, "

@@ -10,8 +10,8 @@ over Theta = {q, v, a, L, I, tau, d_m}, with lambda a cvxpy Parameter so Dinkelb
 inner loop re-solves the same problem.
 
 Compiled once (:ref:`performance`). The expansion point's data (the tangents of (15),
-(16) and (22), the slack values, each jammer's worst point) and the jammers' positions
-and powers are cvxpy Parameters too, so the problem is DPP: :func:`template` builds it
+of ||v||^2 (Sec. III-B) and of (22), the slack values, each jammer's worst point) and
+the jammers' positions and powers are cvxpy Parameters too, so the problem is DPP: :func:`template` builds it
 for a shape, :meth:`Subproblem.update` moves it to a point, and :func:`compiled` keeps
 one per shape (:func:`shape_key`) for the algorithms, so that cvxpy compiles it once.
 
