@@ -11,7 +11,8 @@ gauge (:mod:`benchmarks.host`) beside each:
    whose compiled form it does not hold yet) and in its parameter path (``get_problem_data``
    of one it does: the parameters into the solver's matrices), and the rest (the starts'
    construction, the model's evaluation, the algorithms' bookkeeping).
-2. Table I from the command line, cold: ``python -m ueejam table1 --no-cache``.
+2. Table I from the command line, cold: ``python -m ueejam table1 --no-cache`` (the median
+   of as many runs of each tree, in turn).
 3. The classroom explorer's re-solve after small changes: ``python -m benchmarks explorer``.
 
 And, in this process, the memory one compiled subproblem holds (Table I's case 4, N = 400,
@@ -29,6 +30,7 @@ import json
 import os
 import platform
 import re
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -232,7 +234,6 @@ def alternatives(repeat: int = 5) -> list[dict]:
     falls on all of them alike. ``value_change`` is the optimum's relative change from the
     project's settings.
     """
-    import statistics
 
     import cvxpy as cp
 
@@ -302,10 +303,16 @@ def run_bench_compile(base: Path, jobs: int = 1, changes: int = 12, repeat: int 
             f"EE {new['ee']:.6f} (base {old['ee']:.6f})"
         )
     gauges.append(host_loop_s())
-    cli = {name: table1_cli(tree, jobs) for name, tree in trees.items()}
+    cli_runs = {name: [] for name in trees}
+    for _ in range(repeat):
+        for name, tree in trees.items():
+            cli_runs[name].append(table1_cli(tree, jobs))
+    cli = {name: statistics.median(walls) for name, walls in cli_runs.items()}
     print(
-        f"\n2. Table I from the CLI, cold (--no-cache --jobs {jobs}): new {cli['new']:.1f} s, "
-        f"base {cli['base']:.1f} s, {cli['base'] / cli['new']:.2f}x faster"
+        f"\n2. Table I from the CLI, cold (--no-cache --jobs {jobs}), the median of {repeat} runs of each, in turn: "
+        f"new {cli['new']:.1f} s, base {cli['base']:.1f} s, {cli['base'] / cli['new']:.2f}x faster "
+        f"(runs: new {', '.join(f'{w:.1f}' for w in cli_runs['new'])}; base "
+        f"{', '.join(f'{w:.1f}' for w in cli_runs['base'])})"
     )
     gauges.append(host_loop_s())
     exp = {name: explorer(tree, changes) for name, tree in trees.items()}
@@ -347,6 +354,7 @@ def run_bench_compile(base: Path, jobs: int = 1, changes: int = 12, repeat: int 
             repeat=repeat,
             cases=cases,
             table1_cli_s=cli,
+            table1_cli_runs_s=cli_runs,
             explorer=dict(changes=changes, **exp),
             compiled_memory=memory,
             alternatives=alts,
