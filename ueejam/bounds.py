@@ -400,6 +400,18 @@ class KnownPositions:
         """The tangent of rho_m at q_f: eq. (22) without H^2, in squared ``unit`` for q, q_f, q_m in ``unit``."""
         return distance_sq_lower_bound(q, q_f, q_m, 0.0)
 
+    def tangent_coefficients(self, q_f: np.ndarray, q_m: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(c, g_x, g_y) of :meth:`rho_lower_bound` = c + g_x x + g_y y, each (N, M), written out from (22).
+
+        (22) is 2 q_f^T q - ||q_f||^2 + ||q_m||^2 - 2 q_m^T q: c = ||q_m||^2 - ||q_f||^2 and
+        g = 2 (q_f - q_m), summed in the order cvxpy sums (22)'s terms (the subproblem's
+        parameters; :func:`affine_coefficients` gives the same up to rounding).
+        """
+        xf, yf = q_f[:, 0:1], q_f[:, 1:2]
+        xm, ym = q_m[None, :, 0], q_m[None, :, 1]
+        c = (-(xf**2) - yf**2) + (xm**2 + ym**2)
+        return c, 2 * xf + (-2 * xm), 2 * yf + (-2 * ym)
+
 
 @dataclass(frozen=True)
 class Disks:

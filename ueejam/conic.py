@@ -19,6 +19,8 @@ requires of a custom solver.
 from __future__ import annotations
 
 import numpy as np
+import scipy.sparse as sp
+from cvxpy import settings as s
 from cvxpy.constraints import SOC, NonNeg, Zero
 from cvxpy.reductions.dcp2cone.cone_matrix_stuffing import ParamConeProg
 from cvxpy.reductions.solvers.conic_solvers.clarabel_conif import CLARABEL
@@ -71,10 +73,27 @@ def reorder_tensor(A, order: tuple[np.ndarray, np.ndarray]):
 
 
 class Clarabel(CLARABEL):
-    """cvxpy's Clarabel interface with :func:`cone_row_order` for the cone rows of a parameterised problem."""
+    """cvxpy's Clarabel interface with :func:`cone_row_order` for the cone rows of a parameterised problem.
+
+    It also drops the explicit zeros of the matrices it hands Clarabel: a parameterised
+    problem keeps an entry for every coefficient a parameter could make nonzero (a
+    velocity's y component on a straight east-west line, for instance), and Clarabel's
+    factorisation orders its pivots by the stored pattern, so the zeros would make its
+    rounding, and so its iterates, differ from those of the same problem written with
+    constants.
+    """
 
     def name(self) -> str:
         return NAME
+
+    def solve_via_data(self, data, warm_start: bool, verbose: bool, solver_opts, solver_cache=None):
+        data = dict(data)
+        for key in (s.A, s.P):
+            if key in data and sp.issparse(data[key]):
+                matrix = data[key].copy()
+                matrix.eliminate_zeros()
+                data[key] = matrix
+        return super().solve_via_data(data, warm_start, verbose, solver_opts, solver_cache)
 
     @classmethod
     def format_constraints(cls, problem, exp_cone_order):

@@ -407,6 +407,8 @@ def _rho_tangent(s: Scenario, p: ExpansionPoint) -> tuple[np.ndarray, np.ndarray
     """The affine lower bound rho^l_m of (22) (the uncertainty set's, in (100 m)^2) as (c, g_x, g_y) at q_f."""
     ell = LENGTH_UNIT
     jammers, jam, q_f = bounds.uncertainty_set(s), s.jammer_array / ell, p.q / ell
+    if hasattr(jammers, "tangent_coefficients"):  # written out, as (22) is for known positions
+        return jammers.tangent_coefficients(q_f, jam)
     return bounds.affine_coefficients(lambda q: jammers.rho_lower_bound(q, q_f, jam, ell), s.N)
 
 
