@@ -134,11 +134,22 @@ def _median_row(rows: list[dict]) -> dict:
     return row
 
 
-def table1_cli(tree: Path, jobs: int) -> float:
-    """Seconds of ``python -m ueejam table1 --no-cache`` by ``tree``'s code (a new process, so cold)."""
+def table1_cli(tree: Path, jobs: int) -> tuple[float, list[dict]]:
+    """Seconds of ``python -m ueejam table1 --no-cache`` by ``tree``'s code (a new process, so cold), and its rows."""
     with tempfile.TemporaryDirectory(prefix="ueejam-table1-") as out:
         _, wall = _run(tree, ["-m", "ueejam", "table1", "--no-cache", "--jobs", str(jobs), "--out", out])
-    return wall
+        rows = json.loads((Path(out) / "table1.json").read_text())
+    return wall, rows
+
+
+def largest_difference(new: list[dict], base: list[dict]) -> float:
+    """The largest relative difference between two Table I runs over every number of ours (``ours_*``)."""
+    worst = 0.0
+    for a, b in zip(new, base, strict=True):
+        for key, value in a.items():
+            if key.startswith("ours_") and isinstance(value, (int, float)) and value != b[key]:
+                worst = max(worst, abs(value - b[key]) / max(abs(b[key]), 1e-300))
+    return worst
 
 
 def explorer(tree: Path, changes: int) -> dict:
@@ -303,16 +314,19 @@ def run_bench_compile(base: Path, jobs: int = 1, changes: int = 12, repeat: int 
             f"EE {new['ee']:.6f} (base {old['ee']:.6f})"
         )
     gauges.append(host_loop_s())
-    cli_runs = {name: [] for name in trees}
+    cli_runs, cli_rows = {name: [] for name in trees}, {}
     for _ in range(repeat):
         for name, tree in trees.items():
-            cli_runs[name].append(table1_cli(tree, jobs))
+            wall, cli_rows[name] = table1_cli(tree, jobs)
+            cli_runs[name].append(wall)
     cli = {name: statistics.median(walls) for name, walls in cli_runs.items()}
+    table1_diff = largest_difference(cli_rows["new"], cli_rows["base"])
     print(
         f"\n2. Table I from the CLI, cold (--no-cache --jobs {jobs}), the median of {repeat} runs of each, in turn: "
         f"new {cli['new']:.1f} s, base {cli['base']:.1f} s, {cli['base'] / cli['new']:.2f}x faster "
         f"(runs: new {', '.join(f'{w:.1f}' for w in cli_runs['new'])}; base "
-        f"{', '.join(f'{w:.1f}' for w in cli_runs['base'])})"
+        f"{', '.join(f'{w:.1f}' for w in cli_runs['base'])}); the largest relative difference of any of our "
+        f"numbers in the table: {table1_diff:.1e}"
     )
     gauges.append(host_loop_s())
     exp = {name: explorer(tree, changes) for name, tree in trees.items()}
@@ -355,6 +369,7 @@ def run_bench_compile(base: Path, jobs: int = 1, changes: int = 12, repeat: int 
             cases=cases,
             table1_cli_s=cli,
             table1_cli_runs_s=cli_runs,
+            table1_largest_difference=table1_diff,
             explorer=dict(changes=changes, **exp),
             compiled_memory=memory,
             alternatives=alts,
