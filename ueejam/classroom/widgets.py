@@ -31,6 +31,7 @@ from ..scenario import Scenario
 from .explorer import DT_CHOICES, LIVE_DT, Explorer
 from .planner import SolvePlan, SolveRecord, plan_solve
 from .render import COLUMNS, EE_LABEL, TABLE1_LABEL
+from .settings import explorer_settings, load_settings, save_settings, settings_file
 from .worker import LatestWorker, Superseded
 
 __all__ = [
@@ -116,8 +117,10 @@ class ExplorerApp:
     worker : LatestWorker
     """
 
-    def __init__(self, explorer: Explorer | None = None, *, start: bool = True):
+    def __init__(self, explorer: Explorer | None = None, *, start: bool = True, settings_path=None):
         self.explorer = explorer if explorer is not None else Explorer()
+        #: where each solved setting is kept for a reload (:mod:`ueejam.classroom.settings`), or None
+        self.settings_path = settings_path
         ex = self.explorer
         self._want_cold = False
         self._state, self._message = "idle", ""
@@ -368,6 +371,8 @@ class ExplorerApp:
             return _Outcome(False, None, None, self.explorer.error or "", time.perf_counter() - t0)
         if cold:
             self._want_cold = False
+        if self.settings_path is not None:  # a solved setting only: a refused one stays on this page
+            save_settings(explorer_settings(self.explorer), self.settings_path)
         png, table = self.explorer.figure_png(), self.explorer.metrics_html()
         hows = {a: PLAIN_HOW[r.how] + (" (class cache)" if r.shared else "") for a, r in self.explorer.records.items()}
         if len(set(hows.values())) == 1:
@@ -434,6 +439,8 @@ def explorer(base: Scenario | None = None, **params: Any) -> ExplorerApp:
 
     In a kernel started by ``python -m ueejam classroom`` the explorer joins the class
     (``ueejam.classroom.server.Classroom.from_environment``): shared results, queued solves.
+    With a settings file (:data:`ueejam.classroom.settings.ENV_SETTINGS`, set on a hub for each
+    student) it starts from the student's last solved settings and keeps each new one there.
 
     Examples
     --------
@@ -443,4 +450,11 @@ def explorer(base: Scenario | None = None, **params: Any) -> ExplorerApp:
     from .server import Classroom
 
     classroom = Classroom.from_environment()
-    return ExplorerApp(Explorer(base, shared=classroom.student() if classroom else None, **params))
+    path = settings_file()
+    kept = load_settings(path) if path is not None else {}
+    shared = classroom.student() if classroom else None
+    try:
+        explorer = Explorer(base, shared=shared, **{**params, **kept})
+    except ValueError:  # kept by another version of the explorer: start from the notebook's values
+        explorer = Explorer(base, shared=shared, **params)
+    return ExplorerApp(explorer, settings_path=path)
