@@ -60,12 +60,30 @@ def _rotary(args) -> int:
 def _classroom(args) -> int:
     from ueejam.classroom.records import RECORDS, save_record
 
+    from .classroom import SERVERS
+    from .hub import HUB_RECORDS, save_comparison
+
+    servers = SERVERS if args.server == "both" else (args.server,)
+    records = [_classroom_runs(args, server) for server in servers]
+    if args.record is not None:
+        if args.server == "classroom":
+            path = Path(args.record) if args.record else RECORDS
+            save_record(records[0], path)
+        else:  # the hub's runs, beside the class server's of the same command when both ran
+            path = Path(args.record) if args.record else HUB_RECORDS
+            save_comparison(records, path)
+        print(f"recorded in {path}")
+    return 1 if any(r["errors"] for r in records) else 0
+
+
+def _classroom_runs(args, server: str) -> dict:
+    """``args.repeat`` runs of the class on ``server``, as one record."""
     from .classroom import bench_classroom, record_of
 
     outs = []
     for run in range(args.repeat):
-        if args.repeat > 1:
-            print(f"\nrun {run + 1} of {args.repeat}")
+        if args.repeat > 1 or args.server == "both":
+            print(f"\n{server}: run {run + 1} of {args.repeat}")
         try:
             outs.append(
                 bench_classroom(
@@ -76,6 +94,7 @@ def _classroom(args) -> int:
                     slots=args.slots,
                     behaviour=args.behaviour,
                     spares=args.spares,
+                    server=server,
                 )
             )
         except BaseException:
@@ -86,13 +105,9 @@ def _classroom(args) -> int:
             raise
     record = record_of(outs, args.minutes, args.seed, args.invalid)
     if args.repeat > 1:
-        print(f"\n{args.repeat} runs of {args.students} students (p95 of each run, s):")
+        print(f"\n{args.repeat} runs of {args.students} students on {server} (p95 of each run, s):")
         _print_runs(record)
-    if args.record is not None:
-        path = Path(args.record) if args.record else RECORDS
-        save_record(record, path)
-        print(f"recorded in {path}")
-    return 1 if record["errors"] else 0
+    return record
 
 
 def _print_runs(record: dict) -> None:
@@ -180,6 +195,14 @@ def parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--slots", type=positive_int, default=None, help="solves at a time (default: one per CPU core)")
     p.add_argument(
+        "--server",
+        choices=("classroom", "hub", "both"),
+        default="classroom",
+        help="classroom: python -m ueejam classroom (default); hub: a JupyterHub with a server per student "
+        "(deploy/jupyterhub_config.py; pip install -r deploy/requirements-hub.txt); both: the two, one after "
+        "the other, recorded side by side",
+    )
+    p.add_argument(
         "--repeat",
         type=positive_int,
         default=1,
@@ -191,7 +214,8 @@ def parser() -> argparse.ArgumentParser:
         const="",
         default=None,
         metavar="PATH",
-        help="keep the run's figures in PATH (default: benchmarks/results/classroom-bench.json, which the book shows)",
+        help="keep the run's figures in PATH (default: benchmarks/results/classroom-bench.json, which the book "
+        "shows; with --server hub or both, benchmarks/results/hub-bench.json)",
     )
     p.set_defaults(func=_classroom)
     return top

@@ -34,6 +34,7 @@ stolen by the hypervisor during it (:func:`steal_share`).
 from __future__ import annotations
 
 import asyncio
+import functools
 import math
 import os
 import random
@@ -121,6 +122,18 @@ FIRST_TIMEOUT_S, UPDATE_TIMEOUT_S = 180.0, 120.0
 SERVER_LOG_ERRORS = ("Timeout waiting for IOPub output", "ERROR |", "Traceback (most recent call last)")
 #: What Voila logs when it is told to stop (SIGTERM or SIGINT): the end of the class in its log.
 SERVER_STOPPING = "] Handle signal "
+#: On a hub's log (the hub's, the proxy's and every student's server's): the lines of an error.
+HUB_LOG_ERRORS = ("[E ",)
+#: What the hub logs once it serves: the start of the class in its log.
+HUB_RUNNING = "JupyterHub is now running at"
+#: What the hub logs when it is told to stop: the end of the class in its log.
+HUB_STOPPING = "initiating shutdown"
+#: The hub's idle time before the culler stops a student's server: longer than a student's pause between
+#: two changes (:data:`INTERVAL_S`), which the hub does not see as activity.
+HUB_CULL_S = 60
+#: Where a class is served: the class server (``python -m ueejam classroom``), or a JupyterHub with a server
+#: per student (``deploy/jupyterhub_config.py``).
+SERVERS = ("classroom", "hub")
 _STATE = ".ueejam-status .ueejam-state"
 _STATE_JS = """([gen, notSrc]) => {
     const el = document.querySelector('.ueejam-status .ueejam-state');
@@ -217,7 +230,7 @@ def _tree(proc: psutil.Process) -> list[psutil.Process]:
 def server_usage(pid: int, pss: bool = False) -> dict:
     """Memory (bytes; RSS sum, and PSS sum if ``pss``), CPU seconds and kernel count of a server's process tree."""
     rss = pss_sum = cpu = 0.0
-    kernels = []
+    kernels, singleusers = [], []
     for p in _tree(psutil.Process(pid)):
         try:
             with p.oneshot():
@@ -231,12 +244,16 @@ def server_usage(pid: int, pss: bool = False) -> dict:
         cpu += t.user + t.system
         if "ipykernel" in cmd:
             kernels.append(mem.rss)
+        elif "jupyterhub.singleuser" in cmd:
+            singleusers.append(mem.rss)
     return dict(
         rss=rss,
         pss=pss_sum if pss else None,
         cpu_s=cpu,
         kernels=len(kernels),
         kernel_rss_median=statistics.median(kernels) if kernels else 0.0,
+        singleusers=len(singleusers),
+        singleuser_rss_median=statistics.median(singleusers) if singleusers else 0.0,
     )
 
 
@@ -247,7 +264,7 @@ class _Sampler(threading.Thread):
     def __init__(self, pid: int, period: float = 5.0):
         super().__init__(daemon=True)
         self.pid, self.period = pid, period
-        self.peak = self.peak_pss = self.kernel_rss_median = 0.0
+        self.peak = self.peak_pss = self.kernel_rss_median = self.singleuser_rss_median = 0.0
         self._generator: dict[int, float] = {}
         self._server: dict[int, float] = {}  # CPU seconds of each process seen, kept after it exits
         self._halt = threading.Event()
@@ -282,6 +299,7 @@ class _Sampler(threading.Thread):
             if usage["rss"] > self.peak:
                 self.peak, self.peak_pss = usage["rss"], usage["pss"]
                 self.kernel_rss_median = usage["kernel_rss_median"]
+                self.singleuser_rss_median = usage["singleuser_rss_median"]
             self._sample_generator()
             self._halt.wait(self.period)
 
@@ -350,10 +368,13 @@ async def _wait_state(page, generation: int, not_src: str | None, timeout_s: flo
     return state, int(await el.get_attribute("data-generation")), await page.get_attribute(".ueejam-figure", "src")
 
 
-async def _load(page, st: Student, kind: str, url: str | None) -> tuple[int, str] | None:
-    """Open (``url``) or reload the page and wait for its first figure, timed; (generation, src), or None (error)."""
+async def _load(page, st: Student, kind: str, url: str | None, enter=None) -> tuple[int, str] | None:
+    """Open (``url``, or ``await enter(page)``: a hub's login) or reload the page and wait for its first
+    figure, timed; (generation, src), or None (error)."""
     t0, t0_unix = time.monotonic(), time.time()
-    if url is None:
+    if enter is not None:
+        await enter(page)
+    elif url is None:
         await page.reload(timeout=FIRST_TIMEOUT_S * 1000)
     else:
         await page.goto(url, timeout=FIRST_TIMEOUT_S * 1000)
@@ -428,6 +449,7 @@ async def _student(
     interval: tuple[float, float],
     behaviour: str = "steady",
     students: int = 1,
+    enter=None,
 ) -> None:
     await asyncio.sleep(arrive_s)
     context = await browser.new_context(viewport={"width": 1400, "height": 1000})  # a browser of its own
@@ -455,7 +477,7 @@ async def _student(
     page.on("requestfinished", lambda r: pending.pop(r, None))
     page.on("requestfailed", lambda r: pending.pop(r, None))
     try:
-        loaded = await _load(page, st, "first", url)
+        loaded = await _load(page, st, "first", url, enter)
         if loaded is None:
             return
         gen, src = loaded
@@ -570,8 +592,13 @@ async def _run_students(
     home: Path,
     server_pid: int,
     behaviour: str = "steady",
+    hub=None,
 ) -> list[Student]:
+    """The class in Chromium against ``url`` (a class server), or each student's own server on ``hub``
+    (a :class:`benchmarks.hub.Hub`: each signs in first, with an account of their own)."""
     from playwright.async_api import async_playwright
+
+    from .hub import login, student_name
 
     rng = random.Random(seed)
     spread = min(ARRIVAL_S, seconds / 3)
@@ -606,7 +633,7 @@ async def _run_students(
                 *(
                     _student(
                         browsers[st.index % len(browsers)],
-                        url,
+                        url if hub is None else hub.app_url(student_name(st.index)),
                         st,
                         arrivals[st.index],
                         end,
@@ -615,6 +642,7 @@ async def _run_students(
                         interval,
                         behaviour,
                         students,
+                        None if hub is None else functools.partial(_hub_login, hub, student_name(st.index), login),
                     )
                     for st in roster
                 )
@@ -625,15 +653,53 @@ async def _run_students(
     return roster
 
 
-def server_log_errors(log: str) -> list[str]:
-    """The lines of a server's log that report an error (:data:`SERVER_LOG_ERRORS`) while it served.
+def _free_ports(n: int) -> int:
+    """The first of ``n`` consecutive TCP ports on 127.0.0.1 that nothing listens on now."""
+    while True:
+        with socket.socket() as s:
+            s.bind(("127.0.0.1", 0))
+            first = s.getsockname()[1]
+        if first + n > 65535:
+            continue
+        try:
+            socks = []
+            for p in range(first, first + n):
+                sock = socket.socket()
+                socks.append(sock)
+                sock.bind(("127.0.0.1", p))
+            return first
+        except OSError:
+            continue
+        finally:
+            for sock in socks:
+                sock.close()
+
+
+def _wait_culled(hub, hub_servers, timeout: float) -> int:
+    """Wait (up to ``timeout`` s) until the hub's culler has stopped every student's server; returns how many run."""
+    deadline = time.monotonic() + timeout
+    while (n := len(hub_servers(hub))) and time.monotonic() < deadline:
+        time.sleep(2.0)
+    return n
+
+
+async def _hub_login(hub, student: str, login, page) -> None:
+    await login(page, hub, student, FIRST_TIMEOUT_S)
+
+
+def server_log_errors(log: str, hub: bool = False) -> list[str]:
+    """The lines of a server's log that report an error (:data:`SERVER_LOG_ERRORS`, and on a hub's log
+    :data:`HUB_LOG_ERRORS`) while it served (before :data:`SERVER_STOPPING`, or :data:`HUB_STOPPING`).
 
     What follows :data:`SERVER_STOPPING` is the server's stop, not the class's: jupyter_client
     interrupts each kernel before it shuts it down, and a refill still importing its modules
     prints a KeyboardInterrupt's traceback.
     """
-    served = log.split(SERVER_STOPPING, 1)[0]
-    return [line.strip() for line in served.splitlines() if any(mark in line for mark in SERVER_LOG_ERRORS)]
+    served = log.split(HUB_STOPPING if hub else SERVER_STOPPING, 1)[0]
+    if hub:  # before the hub runs, its proxy answers the first looks at the login page with a 404
+        served = served.split(HUB_RUNNING, 1)[-1]
+    marks = SERVER_LOG_ERRORS + (HUB_LOG_ERRORS if hub else ())
+    return [line.strip() for line in served.splitlines() if any(mark in line for mark in marks)]
 
 
 def _stats(values: list[float]) -> dict:
@@ -656,6 +722,7 @@ def bench_classroom(
     log_path: str | Path | None = None,
     behaviour: str = "steady",
     spares: int = SPARES,
+    server: str = "classroom",
 ) -> dict:
     """Serve a class of ``students`` on loopback and drive them in headless Chromium for ``minutes``.
 
@@ -716,6 +783,8 @@ def bench_classroom(
         raise ValueError(f"invalid must be between 0 and students ({students}), got {invalid!r}")
     if behaviour not in BEHAVIOURS:
         raise ValueError(f"behaviour must be one of {', '.join(BEHAVIOURS)}, got {behaviour!r}")
+    if server not in SERVERS:
+        raise ValueError(f"server must be one of {', '.join(SERVERS)}, got {server!r}")
     if not (0 < interval[0] <= interval[1]):
         raise ValueError(f"interval must be (low, high) with 0 < low <= high, got {interval!r}")
     if not (CHROMIUM.is_file() and os.access(CHROMIUM, os.X_OK)):
@@ -725,35 +794,51 @@ def bench_classroom(
 
     with tempfile.TemporaryDirectory(prefix="ueejam-class-") as scratch:
         scratch = Path(scratch)
-        with socket.socket() as s:
-            s.bind(("127.0.0.1", 0))
-            port = s.getsockname()[1]
-        kernels = students + SPARE_KERNELS
-        settings = ServerSettings(
-            port=port,
-            kernels=kernels,
-            directory=scratch / "class",
-            slots=slots or default_slots(),
-            cull_idle_s=cull_idle_s,
-            spares=spares,
-        )
-        log_file = Path(log_path) if log_path else scratch / "voila.log"
-        results = ClassResults(settings.directory / "results")
+        slots = slots or default_slots()
+        if server == "hub":
+            port = _free_ports(3)  # the hub's public port, its API's and its proxy's
+            kernels = 0
+        else:
+            port = _free_ports(1)
+            kernels = students + SPARE_KERNELS
+            settings = ServerSettings(
+                port=port,
+                kernels=kernels,
+                directory=scratch / "class",
+                slots=slots,
+                cull_idle_s=cull_idle_s,
+                spares=spares,
+            )
+        log_file = Path(log_path) if log_path else scratch / f"{server}.log"
         say(
-            f"classroom bench: {students} {behaviour} students for {minutes:g} min (seed {seed}), {kernels} kernels, "
-            f"{settings.slots} solve(s) at a time, port {port}"
+            f"classroom bench: {students} {behaviour} students for {minutes:g} min (seed {seed}) on "
+            + ("a JupyterHub (a server per student)" if server == "hub" else f"the class server, {kernels} kernels")
+            + f", {slots} solve(s) at a time, port {port}"
         )
         loop_s = host_loop_s()
         say(f"host gauge: {GAUGE_LOOP:.0e} rounds of a Python loop in {loop_s:.2f} s")
         cpu_times0 = psutil.cpu_times()
         with open(log_file, "w") as log:
-            proc = start_server(settings, log)
+            if server == "hub":
+                from .hub import hub_servers, start_hub, stop_hub, wait_for_hub
+
+                hub = start_hub(scratch / "hub", port, HUB_CULL_S, log)
+                proc = hub.proc
+                results = ClassResults(hub.class_dir / "results")
+            else:
+                hub = None
+                proc = start_server(settings, log)
+                results = ClassResults(settings.directory / "results")
         sampler = None
+        servers_left = None
         try:
-            warmup = wait_until_warm(proc, port, kernels, results, timeout=120 + 30 * kernels)
+            if hub is not None:
+                warmup = wait_for_hub(hub)
+            else:
+                warmup = wait_until_warm(proc, port, kernels, results, timeout=120 + 30 * kernels)
             base = server_usage(proc.pid)
             lookups0 = results.lookups()
-            say(f"warm after {warmup:.0f} s: {base['kernels']} kernels, {base['rss'] / 1e9:.2f} GB (RSS sum)")
+            say(f"ready after {warmup:.0f} s: {base['kernels']} kernels, {base['rss'] / 1e9:.2f} GB (RSS sum)")
             sampler = _Sampler(proc.pid)
             sampler.start()
             t0 = time.monotonic()
@@ -768,14 +853,19 @@ def bench_classroom(
                     scratch,
                     proc.pid,
                     behaviour,
+                    hub,
                 )
             )
             wall = time.monotonic() - t0
             sampler._sample_generator()
             sampler.stop()
-            kernels_left = _wait_kernels(
-                proc.pid, settings.spares, timeout=settings.disconnect_grace_s + 2 * settings.cull_interval_s + 30
-            )
+            if hub is not None:  # the culler stops each server whose tabs closed, with its kernels
+                servers_left = _wait_culled(hub, hub_servers, timeout=2 * HUB_CULL_S + 60)
+                kernels_left = server_usage(proc.pid)["kernels"]
+            else:
+                kernels_left = _wait_kernels(
+                    proc.pid, settings.spares, timeout=settings.disconnect_grace_s + 2 * settings.cull_interval_s + 30
+                )
         except BaseException:
             if log_file.is_file():
                 print(log_file.read_text()[-4000:])
@@ -785,9 +875,9 @@ def bench_classroom(
                 if sampler is not None:
                     sampler.stop()
             finally:
-                stop_server(proc)
+                stop_hub(hub) if hub is not None else stop_server(proc)
         lookups1 = results.lookups()
-        server_errors = server_log_errors(log_file.read_text())
+        server_errors = server_log_errors(log_file.read_text(), hub=hub is not None)
     hits, misses, figures_reused, figures_drawn = (
         lookups1[k] - lookups0[k] for k in ("hits", "misses", "figures_reused", "figures_drawn")
     )
@@ -820,7 +910,8 @@ def bench_classroom(
         reloads=kinds.count("reload"),
         tabs=kinds.count("tab"),
         console_errors=console_errors,
-        spares=settings.spares,
+        server=server,
+        spares=settings.spares if hub is None else 0,
         first=first,
         first_page=first_page,
         first_reload=first_reload,
@@ -851,7 +942,10 @@ def bench_classroom(
         steal=steal_share(cpu_times0, psutil.cpu_times()),
         wall_s=wall,
         students=roster,
-        slots=settings.slots,
+        slots=slots,
+        servers_left=servers_left,
+        singleuser_rss_mb=sampler.singleuser_rss_median / 1e6 if hub is not None else None,
+        memory_per_student_mb=sampler.peak / 1e6 / students,
     )
     say(
         f"\n{students} {behaviour} students, {wall:.0f} s: {len(kinds)} page loads "
@@ -887,10 +981,18 @@ def bench_classroom(
         f"  server memory (peak)       {out['memory_gb']:.2f} GB, sum of RSS of the server and its kernels "
         f"({out['pss_gb']:.2f} GB PSS, shared pages counted once); median kernel {out['kernel_rss_mb']:.0f} MB RSS"
     )
-    say(
-        f"  kernels after the tabs closed: {kernels_left} (the pool's {settings.spares} spare(s) and any not shut "
-        f"down within {settings.disconnect_grace_s:g} s + the cull interval)"
-    )
+    if hub is None:
+        say(
+            f"  kernels after the tabs closed: {kernels_left} (the pool's {settings.spares} spare(s) and any not shut "
+            f"down within {settings.disconnect_grace_s:g} s + the cull interval)"
+        )
+    else:
+        say(
+            f"  after the tabs closed: {servers_left} student servers and {kernels_left} kernels left once the "
+            f"culler had had {2 * HUB_CULL_S + 60} s (idle timeout {HUB_CULL_S} s); median student server "
+            f"{out['singleuser_rss_mb']:.0f} MB RSS without its kernel"
+        )
+    say(f"  memory per student         {out['memory_per_student_mb']:.0f} MB (peak RSS sum / students)")
     say(f"  server CPU per student     {cpu:.2f} CPU-s per minute ({cpu / 60:.1%} of a core)")
     say(
         f"  load generator CPU         {out['generator_cpu_s']:.0f} CPU-s over the run (Chromium and Playwright, on "
@@ -942,9 +1044,14 @@ _RECORDED = (
 )
 
 
+#: Kept too where a run has them: where it served (:data:`SERVERS`), and a hub's figures.
+_RECORDED_IF_ANY = ("server", "servers_left", "singleuser_rss_mb", "memory_per_student_mb")
+
+
 def _run_figures(out: dict) -> dict:
     """The figures of one :func:`bench_classroom` run that a record keeps."""
-    return dict(errors=len(out["errors"]), **{name: out[name] for name in _RECORDED})
+    extra = {name: out[name] for name in _RECORDED_IF_ANY if name in out}
+    return dict(errors=len(out["errors"]), **{name: out[name] for name in _RECORDED}, **extra)
 
 
 def browser_version() -> str:
@@ -978,6 +1085,10 @@ def record_of(outs: dict | Sequence[dict], minutes: float, seed: int, invalid: i
     if len(behaviours) != 1:
         raise ValueError(f"record_of needs runs of one behaviour, got {sorted(behaviours)}")
     behaviour = behaviours.pop()
+    servers = {o.get("server", "classroom") for o in outs}
+    if len(servers) != 1:
+        raise ValueError(f"record_of needs runs of one server, got {sorted(servers)}")
+    server = servers.pop()
     spares = {o["spares"] for o in outs}
     if len(spares) != 1:
         raise ValueError(f"record_of needs runs with one number of spare kernels, got {sorted(spares)}")
@@ -1004,6 +1115,7 @@ def record_of(outs: dict | Sequence[dict], minutes: float, seed: int, invalid: i
         command=(
             f"python -m benchmarks classroom --students {students} --minutes {minutes:g} "
             f"--seed {seed} --invalid {invalid} --behaviour {behaviour} --spares {spares.pop()} --repeat {len(runs)}"
+            + (f" --server {server}" if server != "classroom" else "")
         ),
         date=datetime.now(UTC).isoformat(timespec="seconds"),
     )

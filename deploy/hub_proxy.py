@@ -7,12 +7,19 @@ without that header, so Chromium drops the connection ("Sent non-empty 'Sec-WebS
 header but no response was received": a console error on every page) and the page connects
 again. Here the proxy answers with the protocol the server chose; and it forwards the browser's
 binary frames (that protocol's) as binary frames, where 0.4.0 sent them on as text frames, which the
-server refused by closing the connection. deploy/jupyterhub_config.py
+server refused by closing the connection. Its HTTP client forwards up to :data:`MAX_CLIENTS` requests
+at once, not 10. deploy/jupyterhub_config.py
 runs this file as the hub's proxy command; its arguments are the proxy's.
 """
 
 from configurable_http_proxy.cli import main
 from configurable_http_proxy.handlers import ProxyHandler
+from tornado.httpclient import AsyncHTTPClient
+
+#: Requests the proxy forwards at once: tornado's client has 10 by default and queues the rest, so a
+#: class arriving together (a page's scripts and styles, and each spawn's progress stream, held open
+#: until the server is up) waited behind each other until they timed out.
+MAX_CLIENTS = 1000
 
 
 def select_subprotocol(self, subprotocols):
@@ -33,6 +40,7 @@ def on_message(self, message):
 
 ProxyHandler.select_subprotocol = select_subprotocol
 ProxyHandler.on_message = on_message
+AsyncHTTPClient.configure(None, max_clients=MAX_CLIENTS)
 
 if __name__ == "__main__":
     main()

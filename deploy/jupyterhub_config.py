@@ -93,8 +93,13 @@ c.Spawner.start_timeout = 300
 c.Spawner.http_timeout = 300
 # the limits measured per student (ueejam.classroom.hub.student_limits); a local process spawner
 # passes them to the server as MEM_LIMIT and CPU_LIMIT but does not enforce them (book/classroom.md)
-for name, value in student_limits().spawner_config().items():
-    setattr(c.Spawner, name, value)
+try:
+    limits = student_limits()  # from benchmarks/results/hub-bench.json, in the repository
+except (OSError, ValueError) as missing:
+    print(f"no limits per student: {missing} (run python -m benchmarks classroom --server hub --record)")
+else:
+    for name, value in limits.spawner_config().items():
+        setattr(c.Spawner, name, value)
 
 
 def pre_spawn_hook(spawner):

@@ -35,7 +35,7 @@ import shutil
 from dataclasses import dataclass
 from pathlib import Path
 
-from .records import RECORDS, load_records
+from .records import RECORDS
 from .server import (
     _THREAD_VARS,
     ENV_DIR,
@@ -57,10 +57,6 @@ LAB_ONLY_EXTENSIONS = ("jupyterlab-jupytext", "ipylab")
 #: Explorer kernels a student may hold at once: the page's, and a reload's new one while the old
 #: one is still shutting down (its page's unload request).
 KERNELS_PER_STUDENT = 2
-#: Resident size of one student's single-user server without its kernels (jupyter_server, Voila's
-#: extension and the hub's), MB: the median measured by the hub's bench (``benchmarks.classroom``,
-#: ``--server hub``), rounded up; the record's own figure is used when it has one.
-SINGLEUSER_RSS_MB = 110.0
 #: Headroom on a student's measured memory for the limit (a larger figure, a second tab).
 MEMORY_HEADROOM = 1.5
 
@@ -135,29 +131,29 @@ class StudentLimits:
 
 
 def student_limits(record: dict | None = None) -> StudentLimits:
-    """Memory and CPU per student, from a recorded class (default: the 30-student "real" record).
+    """Memory and CPU per student, from a recorded class on a hub (default: :func:`hub_record`).
 
-    - memory guarantee: the single-user server (the record's ``singleuser_rss_mb`` if the hub's bench
-      measured it, else :data:`SINGLEUSER_RSS_MB`) and one kernel (the record's median kernel,
-      ``kernel_rss_mb``): what a student uses;
+    - memory guarantee: the student's single-user server (the run's median, ``singleuser_rss_mb``)
+      and one explorer kernel (the run's median, ``kernel_rss_mb``), rounded up to 16 MiB: what a
+      student uses;
     - memory limit: the server and :data:`KERNELS_PER_STUDENT` kernels, times :data:`MEMORY_HEADROOM`,
-      rounded up to 64 MB: a reload's two kernels at once, and a larger figure;
-    - CPU guarantee: the record's server CPU per student (``cpu_per_student``, CPU-s per minute) as
-      cores, rounded up to 0.05: what a student used on average;
+      rounded up to 64 MiB: a reload's two kernels at once, and a larger figure;
+    - CPU guarantee: the run's CPU per student (``cpu_per_student``, CPU-s per minute, the hub and
+      every server and kernel) as cores, rounded up to 0.05: what a student used on average;
     - CPU limit: one core, what one solve uses (one thread per kernel): a student never waits for
       their own share while the machine has cores free.
     """
     if record is None:
-        record = default_record()
+        record = hub_record()
     kernel_mb = float(record["kernel_rss_mb"])
-    server_mb = float(record.get("singleuser_rss_mb") or SINGLEUSER_RSS_MB)
+    server_mb = float(record["singleuser_rss_mb"])
     average = float(record["cpu_per_student"]) / 60
-    mb = 1024**2
-    limit_mb = 64 * math.ceil(MEMORY_HEADROOM * (server_mb + KERNELS_PER_STUDENT * kernel_mb) / 64)
+    mib = 1024**2
+    limit_mib = 64 * math.ceil(MEMORY_HEADROOM * (server_mb + KERNELS_PER_STUDENT * kernel_mb) / 64)
     return StudentLimits(
-        mem_guarantee=int(math.ceil(server_mb + kernel_mb) * mb),
-        mem_limit=int(limit_mb * mb),
-        cpu_guarantee=math.ceil(average / 0.05) * 0.05,
+        mem_guarantee=int(16 * math.ceil((server_mb + kernel_mb) / 16) * mib),
+        mem_limit=int(limit_mib * mib),
+        cpu_guarantee=round(math.ceil(average / 0.05) * 0.05, 2),
         cpu_limit=1.0,
         kernel_mb=kernel_mb,
         server_mb=server_mb,
@@ -165,10 +161,126 @@ def student_limits(record: dict | None = None) -> StudentLimits:
     )
 
 
-def default_record(path: str | Path = RECORDS, server: str = "classroom") -> dict:
-    """The largest recorded "real" class of ``server`` (its most spare kernels first), else the largest record."""
-    records = load_records(path)
-    real = [r for r in records if r["behaviour"] == "real" and r.get("server", "classroom") == server]
-    pool = real or records
-    biggest = max(r["students"] for r in pool)
-    return next(r for r in pool if r["students"] == biggest)
+#: The hub bench's records (``python -m benchmarks classroom --server both --record``), beside the class
+#: server's (:data:`ueejam.classroom.records.RECORDS`), in the repository, not in the wheel.
+HUB_RECORDS = RECORDS.with_name("hub-bench.json")
+#: The share of a node's cores and memory kept for the system rather than for students' pods.
+NODE_RESERVED = 0.1
+
+
+def hub_record(path: str | Path = HUB_RECORDS, server: str = "hub") -> dict:
+    """The largest recorded class of ``server`` ("hub" or "classroom") in the hub bench's records."""
+    records = [r for r in json.loads(Path(path).read_text()) if r.get("server", "classroom") == server]
+    if not records:
+        raise ValueError(f"no {server} run recorded in {path}")
+    return max(records, key=lambda r: (r["students"], r["behaviour"] == "real"))
+
+
+@dataclass(frozen=True)
+class ClusterSizing:
+    """What a class needs on Kubernetes (one pod per student), from :class:`StudentLimits`."""
+
+    students: int
+    memory_guaranteed_gib: float
+    memory_limits_gib: float
+    cpu_guaranteed: float
+    cpu_busy_average: float
+    nodes: int
+    node_cores: float
+    node_memory_gib: float
+
+
+def cluster_sizing(
+    students: int, limits: StudentLimits, node_cores: float = 4.0, node_memory_gib: float = 16.0
+) -> ClusterSizing:
+    """Nodes of ``node_cores`` and ``node_memory_gib`` for ``students`` pods, each with its guarantees.
+
+    Kubernetes places a pod where its guarantees fit, so the nodes must hold every student's memory
+    and CPU guarantee; :data:`NODE_RESERVED` of each node is left to the system (the kubelet, the
+    image puller). The busy cores on average are the measured CPU per student times the class.
+    """
+    if isinstance(students, bool) or not isinstance(students, int) or students < 1:
+        raise ValueError(f"students must be an integer >= 1, got {students!r}")
+    gib = 1024**3
+    memory = students * limits.mem_guarantee / gib
+    cpu = students * limits.cpu_guarantee
+    usable_cores, usable_gib = node_cores * (1 - NODE_RESERVED), node_memory_gib * (1 - NODE_RESERVED)
+    return ClusterSizing(
+        students=students,
+        memory_guaranteed_gib=memory,
+        memory_limits_gib=students * limits.mem_limit / gib,
+        cpu_guaranteed=cpu,
+        cpu_busy_average=students * limits.cpu_cores_average,
+        nodes=max(math.ceil(memory / usable_gib), math.ceil(cpu / usable_cores), 1),
+        node_cores=node_cores,
+        node_memory_gib=node_memory_gib,
+    )
+
+
+def sizing_table(students: int = 200, record: dict | None = None) -> str:
+    """The Markdown table of ``book/hub-sizing.md``: one student's limits, and a class of ``students``."""
+    record = record if record is not None else hub_record()
+    lim = student_limits(record)
+    size = cluster_sizing(students, lim)
+    mib = 1024**2
+    rows = [
+        ("one student's server, without its kernel (median RSS)", f"{lim.server_mb:.0f} MB"),
+        ("one explorer kernel (median RSS)", f"{lim.kernel_mb:.0f} MB"),
+        ("CPU per student (average over the run)", f"{lim.cpu_cores_average:.3f} cores"),
+        ("memory guarantee / limit per student", f"{lim.mem_guarantee / mib:.0f} MiB / {lim.mem_limit / mib:.0f} MiB"),
+        ("CPU guarantee / limit per student", f"{lim.cpu_guarantee:g} / {lim.cpu_limit:g} cores"),
+        (
+            f"{students} students: memory guaranteed (sum of the limits)",
+            f"{size.memory_guaranteed_gib:.0f} GiB ({size.memory_limits_gib:.0f} GiB)",
+        ),
+        (
+            f"{students} students: cores guaranteed (busy on average)",
+            f"{size.cpu_guaranteed:.0f} ({size.cpu_busy_average:.1f})",
+        ),
+        (f"nodes of {size.node_cores:g} cores and {size.node_memory_gib:g} GiB", f"{size.nodes}"),
+    ]
+    source = f"the hub's run of {record['students']} {record['behaviour']} students ({record['date'][:10]})"
+    lines = [f"| measured in {source} | |", "| --- | --- |", *(f"| {a} | {b} |" for a, b in rows)]
+    return "\n".join(lines) + "\n"
+
+
+#: Flight times pre-warmed for an image (``--prewarm``): the app's own and a coarse grid around it.
+PREWARM_T = (160.0, 180.0, 200.0, 220.0, 240.0)
+
+
+def prewarm(directory: str | Path, flight_times: tuple[float, ...] = PREWARM_T) -> dict[str, int]:
+    """Solve the app's first setting and ``flight_times`` into a class directory (results and figures).
+
+    Run once where an image is built (``deploy/z2jh/Dockerfile``); each student's server copies the
+    directory into a class directory of their own at start (``deploy/z2jh/config.yaml``), so no
+    student's first figure, nor a change of T on that grid, needs a solve. Returns the lookups counted.
+    """
+    os.environ[ENV_DIR] = str(directory)
+    from .server import Classroom
+    from .widgets import explorer
+
+    app = explorer(T=flight_times[len(flight_times) // 2], dt=2.0)
+    try:
+        if not app.wait(timeout=1800) or app.state != "ready":
+            raise RuntimeError(f"pre-warming failed: {app.message}")
+        for T in flight_times:
+            app.T.value = T
+            if not app.wait(timeout=1800) or app.state != "ready":
+                raise RuntimeError(f"pre-warming T = {T:g} s failed: {app.message}")
+    finally:
+        app.close()
+    return Classroom(directory).results.lookups()
+
+
+def _main(argv: list[str] | None = None) -> int:
+    import argparse
+
+    parser = argparse.ArgumentParser(prog="python -m ueejam.classroom.hub", description=__doc__.splitlines()[0])
+    parser.add_argument("--prewarm", metavar="DIR", required=True, help="the class directory to fill")
+    args = parser.parse_args(argv)
+    print(f"pre-warmed {args.prewarm}: {prewarm(args.prewarm)}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(_main())

@@ -1,0 +1,153 @@
+"""A real JupyterHub on this machine (``deploy/jupyterhub_config.py``), two students in headless Chromium.
+
+The hub, its proxy and the idle culler run as the deployment sets them up (benchmarks.hub.start_hub:
+loopback ports, a fresh directory, a short cull timeout). Each student signs in with an account of
+their own; the hub spawns their server, which opens on the explorer (Voila's extension). One changes
+T and gets the figure; the other types a refused T and sees the library's message, while the first
+student's page goes on working. A reload keeps each student's own last solved setting (the refused
+one is not kept). No request leaves the machine and no page logs a console error. When the tabs
+close, the culler stops both servers. The hub's bench (``python -m benchmarks classroom --server hub``)
+prints the times; this test asserts none.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+
+import pytest
+from browser_support import chromium_page, require_chromium
+
+from benchmarks.classroom import _STATE, _STATE_JS, HUB_CULL_S, INVALID, _free_ports, is_local, server_log_errors
+from benchmarks.hub import HUB_MISSING, PASSWORD, hub_installed, hub_servers, start_hub, stop_hub, wait_for_hub
+from ueejam.classroom.hub import settings_path
+
+pytestmark = [pytest.mark.server, pytest.mark.browser]
+
+#: Seconds a page may take (a spawn, the notebook's run and a solve on two shared cores).
+APP_TIMEOUT_MS = 300_000
+#: The test hub's idle timeout: short, so the culler's work is seen within the test.
+CULL_S = 30
+
+
+def require_hub() -> None:
+    """Skip without the hub's packages (fail in CI, UEEJAM_REQUIRE_BROWSER=1)."""
+    if hub_installed():
+        return
+    if os.environ.get("UEEJAM_REQUIRE_BROWSER") == "1":
+        pytest.fail(f"UEEJAM_REQUIRE_BROWSER=1 but {HUB_MISSING}", pytrace=False)
+    pytest.skip(HUB_MISSING)
+
+
+def _second_student(page):
+    """A page in a browser context of its own (its own cookies: another account), watched as ``page`` is."""
+    other = page.context.browser.new_context(viewport=page.viewport_size).new_page()
+    other.set_default_timeout(APP_TIMEOUT_MS)
+    other.blocked_requests, other.console_errors = [], []
+    other.on("console", lambda m: m.type == "error" and other.console_errors.append((other.url, m.text)))
+    other.on("pageerror", lambda exc: other.console_errors.append((other.url, str(exc))))
+    other.on("response", lambda r: r.status >= 400 and other.console_errors.append((other.url, f"HTTP {r.status}")))
+
+    def route(r) -> None:
+        if is_local(r.request.url):
+            r.continue_()
+        else:
+            other.blocked_requests.append(r.request.url)
+            r.abort()
+
+    other.route("**/*", route)
+    return other
+
+
+def _sign_in(page, hub, student: str) -> None:
+    page.goto(f"{hub.url}/hub/login")
+    page.fill("#username_input", student)
+    page.fill("#password_input", PASSWORD)
+    page.click("#login_submit")
+
+
+def _wait(page, log, what: str, generation: int = 0, state: str = "ready") -> int:
+    """Wait for the app's status past ``generation`` in ``state``; returns its generation."""
+    t0 = time.monotonic()
+    try:
+        handle = page.wait_for_function(_STATE_JS, arg=[generation, None], timeout=APP_TIMEOUT_MS, polling=200)
+    except Exception as error:
+        tail = log.read_text()[-6000:]
+        raise AssertionError(f"{what}: no app after {time.monotonic() - t0:.0f} s\n{tail}") from error
+    assert handle.json_value() == state, f"{what}: {page.inner_text(_STATE)}"
+    print(f"{what}: {state} in {time.monotonic() - t0:.1f} s")
+    return int(page.get_attribute(_STATE, "data-generation"))
+
+
+def _set_T(page, value: float) -> None:
+    readout = page.locator(".ueejam-T .widget-readout").first
+    readout.click()
+    page.keyboard.press("Control+A")
+    page.keyboard.type(f"{value:g}")
+    page.keyboard.press("Enter")
+    readout.evaluate("el => el.blur()")
+
+
+def _T(page) -> float:
+    return float(page.locator(".ueejam-T .widget-readout").first.inner_text())
+
+
+def test_two_students_on_a_real_hub_each_in_their_own_server_until_the_culler_frees_them(tmp_path):
+    require_chromium()
+    require_hub()
+    assert CULL_S < HUB_CULL_S  # the test's own, shorter than the bench's
+    t_start = time.monotonic()
+    log = tmp_path / "hub.log"
+    with open(log, "w") as out:
+        hub = start_hub(tmp_path / "hub", _free_ports(3), CULL_S, out)
+    try:
+        wait_for_hub(hub)
+        with chromium_page(tmp_path, timeout_ms=APP_TIMEOUT_MS) as alice:
+            bob = _second_student(alice)
+            _sign_in(alice, hub, "alice")
+            a = _wait(alice, log, "alice's first figure (her server spawned)")
+            assert alice.url.startswith(hub.app_url("alice"))  # her own server, on the explorer
+            _sign_in(bob, hub, "bob")
+            b = _wait(bob, log, "bob's first figure")
+            assert bob.url.startswith(hub.app_url("bob"))
+            assert set(hub_servers(hub)) == {"alice", "bob"}
+
+            _set_T(alice, 180)
+            a = _wait(alice, log, "alice: T = 180 s", a)
+            css, value, message = INVALID
+            assert css == "ueejam-T"
+            _set_T(bob, value)
+            b = _wait(bob, log, f"bob: T = {value:g} s refused", b, state="error")
+            assert message in bob.inner_text(_STATE)
+            assert "error" not in alice.get_attribute(_STATE, "data-state")  # the refusal stays with bob
+            _set_T(alice, 220)
+            _wait(alice, log, "alice: T = 220 s, after bob's refusal", a)
+
+            alice.reload()
+            _wait(alice, log, "alice's reload")
+            assert _T(alice) == 220.0  # her last solved setting, kept in her home
+            bob.reload()
+            _wait(bob, log, "bob's reload")
+            assert _T(bob) == 200.0  # the refused T was never kept: his last good setting (the notebook's)
+
+            kept = json.loads(settings_path(hub.directory / "homes" / "alice").read_text())
+            assert kept["T"] == 220.0
+            assert not settings_path(hub.directory / "homes" / "bob").is_file() or (
+                json.loads(settings_path(hub.directory / "homes" / "bob").read_text())["T"] == 200.0
+            )
+            for page in (alice, bob):
+                assert page.blocked_requests == []  # nothing asked of another host
+                assert page.console_errors == []
+                page.close(run_before_unload=True)
+        t_closed = time.monotonic()
+        deadline = t_closed + 2 * CULL_S + 90
+        while (running := hub_servers(hub)) and time.monotonic() < deadline:
+            time.sleep(2.0)  # polling interval of the condition
+        assert running == {}, f"the culler left {sorted(running)} running\n{log.read_text()[-4000:]}"
+        print(f"both servers culled {time.monotonic() - t_closed:.0f} s after the tabs closed")
+    finally:
+        stop_hub(hub)
+    errors = server_log_errors(log.read_text(), hub=True)
+    assert errors == [], "\n".join(errors)
+    print(f"the hub test took {time.monotonic() - t_start:.0f} s")
