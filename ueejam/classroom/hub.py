@@ -272,13 +272,38 @@ def prewarm(directory: str | Path, flight_times: tuple[float, ...] = PREWARM_T) 
     return Classroom(directory).results.lookups()
 
 
+def start_student(home: str | Path, prewarmed: str | Path) -> Path:
+    """At a student's server start: the app in their home, and a class directory of their own (returned)
+    seeded with the pre-warmed results and figures (``prewarmed``, read only; none is replaced)."""
+    from ..cache import private_directory
+
+    install_app(home)
+    target = private_directory(Path(home) / ".ueejam" / "class")
+    results = target / "results"
+    results.mkdir(mode=0o700, exist_ok=True)
+    for entry in sorted((Path(prewarmed) / "results").glob("*")):
+        if entry.suffix in (".pkl", ".png") and not (results / entry.name).exists():
+            shutil.copyfile(entry, results / entry.name)
+    return target
+
+
 def _main(argv: list[str] | None = None) -> int:
     import argparse
 
     parser = argparse.ArgumentParser(prog="python -m ueejam.classroom.hub", description=__doc__.splitlines()[0])
-    parser.add_argument("--prewarm", metavar="DIR", required=True, help="the class directory to fill")
+    group = parser.add_mutually_exclusive_group(required=True)
+    group.add_argument("--prewarm", metavar="DIR", help="solve the app's settings into the class directory DIR")
+    group.add_argument(
+        "--start-student", metavar="HOME", help="put the app in HOME and seed its class directory (--from)"
+    )
+    parser.add_argument("--from", dest="source", metavar="DIR", help="the pre-warmed class directory")
     args = parser.parse_args(argv)
-    print(f"pre-warmed {args.prewarm}: {prewarm(args.prewarm)}")
+    if args.prewarm:
+        print(f"pre-warmed {args.prewarm}: {prewarm(args.prewarm)}")
+    else:
+        if not args.source:
+            parser.error("--start-student needs --from DIR (the pre-warmed class directory)")
+        print(f"class directory {start_student(args.start_student, args.source)}")
     return 0
 
 

@@ -1,0 +1,177 @@
+"""The deployment's files (deploy/): the one-machine hub's config, the Kubernetes values, the sizing.
+
+Fast: nothing is started. The hub itself runs in tests/test_hub.py (full run). The Helm values were
+validated once against the chart's schema (deploy/z2jh/README.md says how); here their structure is
+checked against what the explorer's server needs, and their limits against the measured ones.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+import yaml
+from traitlets.config.loader import PyFileConfigLoader
+
+from ueejam.classroom.hub import (
+    DEFAULT_URL,
+    cluster_sizing,
+    hub_record,
+    install_app,
+    singleuser_args,
+    sizing_table,
+    start_student,
+    student_limits,
+)
+from ueejam.classroom.server import ENV_DIR, ENV_SLOTS, NOTEBOOK, TEMPLATE
+from ueejam.classroom.settings import ENV_SETTINGS, explorer_settings, load_settings, save_settings
+
+ROOT = Path(__file__).resolve().parents[1]
+DEPLOY = ROOT / "deploy"
+
+
+def _hub_config(tmp_path, monkeypatch, **env):
+    for name, value in {"UEEJAM_HUB_PASSWORD": "a-class-password", "UEEJAM_HUB_DIR": str(tmp_path), **env}.items():
+        monkeypatch.setenv(name, value)
+    return PyFileConfigLoader("jupyterhub_config.py", path=str(DEPLOY)).load_config()
+
+
+def test_the_hub_config_opens_every_server_on_the_explorer_with_the_culler_and_the_measured_limits(
+    tmp_path, monkeypatch
+):
+    c = _hub_config(tmp_path, monkeypatch, UEEJAM_HUB_PORT="18100", UEEJAM_HUB_CULL_S="40")
+    assert c.JupyterHub.bind_url == "http://127.0.0.1:18100"  # loopback unless told
+    assert c.Spawner.default_url == DEFAULT_URL == "/voila/render/explorer-app.ipynb"
+    assert f"--VoilaConfiguration.template={TEMPLATE}" in c.Spawner.args
+    culler = next(s for s in c.JupyterHub.services if s["name"] == "idle-culler")
+    assert "--timeout=40" in culler["command"] and "jupyterhub_idle_culler" in culler["command"]
+    assert "delete:servers" in next(r for r in c.JupyterHub.load_roles if r["name"] == "idle-culler")["scopes"]
+    env = c.Spawner.environment
+    assert env[ENV_DIR] == str(tmp_path / "class") and int(env[ENV_SLOTS]) >= 1
+    assert (tmp_path / "class").stat().st_mode & 0o077 == 0  # the class's pickles: the hub's user's alone
+    assert env[ENV_SETTINGS](type("S", (), {"home_dir": "/h/ann"})()) == "/h/ann/.ueejam/explorer-settings.json"
+    limits = student_limits()
+    assert (c.Spawner.mem_limit, c.Spawner.cpu_limit) == (limits.mem_limit, limits.cpu_limit)
+    assert (c.Spawner.mem_guarantee, c.Spawner.cpu_guarantee) == (limits.mem_guarantee, limits.cpu_guarantee)
+    assert c.SharedPasswordAuthenticator.user_password == "a-class-password" and c.Authenticator.allow_all
+
+
+def test_the_hub_config_refuses_a_short_password_and_a_short_cull(tmp_path, monkeypatch):
+    with pytest.raises(SystemExit, match="UEEJAM_HUB_PASSWORD"):
+        _hub_config(tmp_path, monkeypatch, UEEJAM_HUB_PASSWORD="short")
+    with pytest.raises(SystemExit, match="UEEJAM_HUB_CULL_S must be at least 10 s, got 5"):
+        _hub_config(tmp_path, monkeypatch, UEEJAM_HUB_CULL_S="5")
+
+
+def test_a_roster_file_allows_its_names_only(tmp_path, monkeypatch):
+    roster = tmp_path / "class.txt"
+    roster.write_text("ann\n\nben \n")
+    c = _hub_config(tmp_path, monkeypatch, UEEJAM_HUB_STUDENTS=str(roster))
+    assert c.Authenticator.allowed_users == {"ann", "ben"} and "allow_all" not in c.Authenticator
+
+
+def _mib(text) -> float:
+    value = str(text)
+    assert value.endswith("M"), value
+    return float(value[:-1])
+
+
+def test_the_helm_values_serve_the_explorer_with_the_measured_limits_and_culling():
+    values = yaml.safe_load((DEPLOY / "z2jh" / "config.yaml").read_text())
+    assert set(values) <= {"hub", "singleuser", "cull", "scheduling", "prePuller", "proxy"}  # the chart's keys
+    su = values["singleuser"]
+    assert su["defaultUrl"] == DEFAULT_URL
+    # the same Voila settings as the one-machine hub, but the address (the chart's defaultUrl sets it)
+    assert values["hub"]["config"]["KubeSpawner"]["args"] == [a for a in singleuser_args() if "default_url" not in a]
+    limits = student_limits()
+    mib = 1024**2
+    assert _mib(su["memory"]["limit"]) == limits.mem_limit / mib
+    assert _mib(su["memory"]["guarantee"]) == limits.mem_guarantee / mib
+    assert (su["cpu"]["limit"], su["cpu"]["guarantee"]) == (limits.cpu_limit, limits.cpu_guarantee)
+    env = su["extraEnv"]
+    assert env[ENV_DIR].startswith("/home/jovyan/") and env[ENV_SLOTS] == "1"  # the student's own, one solve
+    assert env[ENV_SETTINGS].startswith("/home/jovyan/")
+    assert env["JUPYTER_PATH"].endswith("ueejam/classroom/data/jupyter")
+    hook = su["lifecycleHooks"]["postStart"]["exec"]["command"]
+    assert hook[:3] == ["python", "-m", "ueejam.classroom.hub"] and "--start-student" in hook
+    assert values["cull"]["enabled"] and values["cull"]["timeout"] >= 600
+    dockerfile = (DEPLOY / "z2jh" / "Dockerfile").read_text()
+    assert "requirements.txt" in dockerfile and "--prewarm /opt/ueejam/class" in dockerfile
+    assert hook[hook.index("--from") + 1] == "/opt/ueejam/class"
+
+
+def test_the_limits_come_from_the_measured_server_kernel_and_cpu():
+    record = dict(kernel_rss_mb=200.0, singleuser_rss_mb=100.0, cpu_per_student=1.5)
+    lim = student_limits(record)
+    assert lim.mem_guarantee == 304 * 1024**2  # 300 MB rounded up to 16 MiB
+    assert lim.mem_limit == 768 * 1024**2  # 1.5 * (100 + 2 * 200) = 750, up to 64 MiB
+    assert lim.cpu_guarantee == 0.05 and lim.cpu_limit == 1.0  # 1.5 CPU-s a minute: 0.025 cores, up to 0.05
+    size = cluster_sizing(200, lim, node_cores=4.0, node_memory_gib=16.0)
+    assert size.memory_guaranteed_gib == pytest.approx(200 * 304 / 1024)
+    assert size.cpu_guaranteed == pytest.approx(10.0) and size.cpu_busy_average == pytest.approx(5.0)
+    assert size.nodes == 5  # memory: 59.4 GiB on 14.4 GiB a node; CPU: 10 cores on 3.6 a node, 3 nodes
+    with pytest.raises(ValueError, match="students must be an integer >= 1, got 0"):
+        cluster_sizing(0, lim)
+
+
+def test_the_book_s_sizing_table_is_the_one_computed_from_the_hub_s_record():
+    page = (ROOT / "book" / "hub-sizing.md").read_text()
+    assert page == sizing_table(200, hub_record())
+    assert hub_record()["errors"] == 0 and hub_record()["server"] == "hub"
+
+
+def test_kept_settings_round_trip_and_a_foreign_file_is_ignored(tmp_path):
+    from ueejam.classroom.explorer import Explorer
+
+    ex = Explorer(T=220.0, jammers=[(100.0, 200.0)], algorithms=["max-ee"])
+    path = tmp_path / ".ueejam" / "explorer-settings.json"
+    save_settings(explorer_settings(ex), path)
+    kept = load_settings(path)
+    assert kept["T"] == 220.0 and kept["jammers"] == [(100.0, 200.0)] and kept["algorithms"] == ["max-ee"]
+    assert Explorer(**kept).T == 220.0
+    assert path.parent.stat().st_mode & 0o077 == 0
+    for foreign in ("not json", json.dumps({"T": 1.0}), json.dumps({**json.loads(path.read_text()), "T": "x"})):
+        path.write_text(foreign)
+        assert load_settings(path) == {}
+    assert load_settings(tmp_path / "none.json") == {}
+
+
+def test_the_app_starts_from_the_student_s_kept_settings(tmp_path, monkeypatch):
+    from ueejam.classroom.explorer import Explorer
+    from ueejam.classroom.widgets import explorer
+
+    path = tmp_path / "explorer-settings.json"
+
+    save_settings(explorer_settings(Explorer(T=180.0)), path)
+    monkeypatch.setenv(ENV_SETTINGS, str(path))
+    monkeypatch.delenv(ENV_DIR, raising=False)
+    app = explorer(T=200.0, dt=2.0)
+    try:
+        assert app.T.value == 180.0 and app.settings_path == path
+    finally:
+        app.close()
+
+
+def test_a_student_s_server_start_puts_the_app_and_their_own_seeded_class_directory(tmp_path):
+    prewarmed = tmp_path / "image" / "results"
+    prewarmed.mkdir(parents=True)
+    (prewarmed / "a.pkl").write_bytes(b"entry")
+    (prewarmed / "f.png").write_bytes(b"png")
+    (prewarmed / "lookups.log").write_text("hit\n")
+    home = tmp_path / "home"
+    target = start_student(home, prewarmed.parent)
+    assert (home / NOTEBOOK.name).read_bytes() == NOTEBOOK.read_bytes()
+    assert sorted(p.name for p in (target / "results").iterdir()) == ["a.pkl", "f.png"]
+    assert target.stat().st_mode & 0o077 == 0
+    (target / "results" / "a.pkl").write_bytes(b"the student's")
+    start_student(home, prewarmed.parent)  # the next start replaces no entry of theirs
+    assert (target / "results" / "a.pkl").read_bytes() == b"the student's"
+    assert install_app(home) == home / NOTEBOOK.name
+
+
+def test_the_ci_script_installs_the_hub_s_requirements_pinned():
+    assert "pip install -r deploy/requirements-hub.txt" in (ROOT / ".ci" / "run").read_text()
+    pins = [line for line in (DEPLOY / "requirements-hub.txt").read_text().splitlines() if line and line[0] != "#"]
+    assert pins and all("==" in line for line in pins)
+    assert any(line.startswith("jupyterhub==") for line in pins)
