@@ -42,6 +42,7 @@ from .server import (
     ENV_SLOTS,
     IOPUB_TIMEOUT_S,
     JUPYTER_DATA,
+    LAB_ONLY_EXTENSIONS,
     NOTEBOOK,
     TEMPLATE,
 )
@@ -51,9 +52,6 @@ from .settings import ENV_SETTINGS, SETTINGS_NAME
 APP_NAME = NOTEBOOK.name
 #: Where each student's server opens: the app, rendered by Voila's server extension.
 DEFAULT_URL = f"/voila/render/{APP_NAME}"
-#: JupyterLab extensions of requirements.txt that need JupyterLab's own shell (its document manager,
-#: its main menu): Voila's page in a single-user server does not load them.
-LAB_ONLY_EXTENSIONS = ("jupyterlab-jupytext", "ipylab")
 #: Explorer kernels a student may hold at once: the page's, and a reload's new one while the old
 #: one is still shutting down (its page's unload request).
 KERNELS_PER_STUDENT = 2
@@ -67,8 +65,7 @@ def singleuser_args() -> list[str]:
         f"--ServerApp.default_url={DEFAULT_URL}",
         f"--VoilaConfiguration.template={TEMPLATE}",
         "--VoilaConfiguration.show_tracebacks=False",
-        # JupyterLab extensions of the environment that expect JupyterLab's shell fail on Voila's page in a
-        # jupyter_server (console errors): not loaded there
+        # JupyterLab extensions that expect JupyterLab's shell fail on Voila's page (console errors)
         f"--VoilaConfiguration.extension_denylist={json.dumps(list(LAB_ONLY_EXTENSIONS))}",
         f"--VoilaExecutor.iopub_timeout={IOPUB_TIMEOUT_S:g}",
         "--VoilaExecutor.raise_on_iopub_timeout=True",

@@ -71,6 +71,10 @@ MEMORY_SHARE = 0.75
 #: Voila's template for the class (``data/jupyter/voila/templates/ueejam``): Voila's "lab"
 #: template without its stylesheets from a public CDN, so the page asks nothing of another host.
 TEMPLATE = "ueejam"
+#: JupyterLab extensions of requirements.txt (otter-grader's jupytext and ipylab) that need JupyterLab's own
+#: shell (its document manager, its main menu): on Voila's page each failed to start, a console error on
+#: every page load, so Voila does not load them.
+LAB_ONLY_EXTENSIONS = ("jupyterlab-jupytext", "ipylab")
 #: The Jupyter data directory that holds :data:`TEMPLATE` (added to the server's ``JUPYTER_PATH``).
 JUPYTER_DATA = Path(__file__).resolve().parent / "data" / "jupyter"
 #: Seconds Voila waits for a cell's last output when it runs the notebook in a pool kernel.
@@ -424,6 +428,7 @@ class ServerSettings:
             f"--ClassKernelManager.spare_kernels={self.spares}",
             f"--ClassKernelManager.disconnect_grace={self.disconnect_grace_s:g}",
             f"--VoilaConfiguration.template={TEMPLATE}",
+            f"--VoilaConfiguration.extension_denylist={json.dumps(list(LAB_ONLY_EXTENSIONS))}",
             # the page's "shut my kernel down" beacon on unload (a closed or reloaded tab) carries no XSRF
             # token, since Voila's page sets no XSRF cookie: jupyter_server refused it (403, and a console
             # error on every reload). Without a login there is no session for a forged request to ride on,
