@@ -104,13 +104,13 @@ def test_the_helm_values_serve_the_explorer_with_the_measured_limits_and_culling
 def test_the_limits_come_from_the_measured_server_kernel_and_cpu():
     record = dict(kernel_rss_mb=200.0, singleuser_rss_mb=100.0, cpu_per_student=1.5)
     lim = student_limits(record)
-    assert lim.mem_guarantee == 304 * 1024**2  # 300 MB rounded up to 16 MiB
-    assert lim.mem_limit == 768 * 1024**2  # 1.5 * (100 + 2 * 200) = 750, up to 64 MiB
+    assert lim.mem_guarantee == 288 * 1024**2  # 300 MB = 286.1 MiB, rounded up to 16 MiB
+    assert lim.mem_limit == 768 * 1024**2  # 1.5 * (95.4 + 2 * 190.7) = 715.3 MiB, up to 64 MiB
     assert lim.cpu_guarantee == 0.05 and lim.cpu_limit == 1.0  # 1.5 CPU-s a minute: 0.025 cores, up to 0.05
     size = cluster_sizing(200, lim, node_cores=4.0, node_memory_gib=16.0)
-    assert size.memory_guaranteed_gib == pytest.approx(200 * 304 / 1024)
+    assert size.memory_guaranteed_gib == pytest.approx(200 * 288 / 1024)
     assert size.cpu_guaranteed == pytest.approx(10.0) and size.cpu_busy_average == pytest.approx(5.0)
-    assert size.nodes == 5  # memory: 59.4 GiB on 14.4 GiB a node; CPU: 10 cores on 3.6 a node, 3 nodes
+    assert size.nodes == 4  # memory: 56.25 GiB on 14.4 GiB a node; CPU: 10 cores on 3.6 a node, 3 nodes
     with pytest.raises(ValueError, match="students must be an integer >= 1, got 0"):
         cluster_sizing(0, lim)
 

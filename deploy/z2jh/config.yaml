@@ -58,11 +58,11 @@ singleuser:
           - --from
           - /opt/ueejam/class
   memory:
-    guarantee: @MEM_GUARANTEE@
-    limit: @MEM_LIMIT@
+    guarantee: 368M
+    limit: 832M
   cpu:
-    guarantee: @CPU_GUARANTEE@
-    limit: @CPU_LIMIT@
+    guarantee: 0.15
+    limit: 1
   storage:
     type: dynamic
     capacity: 1Gi

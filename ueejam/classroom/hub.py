@@ -146,9 +146,10 @@ def student_limits(record: dict | None = None) -> StudentLimits:
     server_mb = float(record["singleuser_rss_mb"])
     average = float(record["cpu_per_student"]) / 60
     mib = 1024**2
-    limit_mib = 64 * math.ceil(MEMORY_HEADROOM * (server_mb + KERNELS_PER_STUDENT * kernel_mb) / 64)
+    server, kernel = server_mb * 1e6 / mib, kernel_mb * 1e6 / mib  # the bench's MB (10^6 bytes) in MiB
+    limit_mib = 64 * math.ceil(MEMORY_HEADROOM * (server + KERNELS_PER_STUDENT * kernel) / 64)
     return StudentLimits(
-        mem_guarantee=int(16 * math.ceil((server_mb + kernel_mb) / 16) * mib),
+        mem_guarantee=int(16 * math.ceil((server + kernel) / 16) * mib),
         mem_limit=int(limit_mib * mib),
         cpu_guarantee=round(math.ceil(average / 0.05) * 0.05, 2),
         cpu_limit=1.0,
