@@ -1,4 +1,6 @@
-"""``python -m benchmarks {solver,explorer,robust,channel,rotary,classroom}``: ueejam's benchmarks (from the root).
+"""``python -m benchmarks {solver,explorer,robust,channel,rotary,classroom,arrivals}``: ueejam's benchmarks.
+
+Run from the repository's root.
 
 - solver: Table I's 12 runs, our strategy against the straightforward one (:mod:`benchmarks.solver`)
 - explorer: the classroom explorer's re-solve after small changes
@@ -6,7 +8,9 @@
   against free space
 - channel: a LoS/NLoS Max-EE solve of a Table I case against the free-space one (:mod:`benchmarks.channel`)
 - rotary: a rotary-wing Max-EE solve of each Table I case against the fixed-wing one (:mod:`benchmarks.rotary`)
-- classroom: a class of students in headless Chromium against a classroom server (:mod:`benchmarks.classroom`)
+- classroom: a class of students in headless Chromium against a classroom server (:mod:`benchmarks.classroom`),
+  or against a JupyterHub with a server per student (``--server hub``, :mod:`benchmarks.hub`)
+- arrivals: a class opening the link at the same moment, the CPU of each arrival by part (:mod:`benchmarks.arrivals`)
 
 Each prints the host gauge first (:mod:`benchmarks.host`).
 """
@@ -55,6 +59,13 @@ def _rotary(args) -> int:
     from .rotary import run_bench_rotary
 
     return run_bench_rotary(cases=tuple(args.case or PAPER_CASES), dt=args.dt)
+
+
+def _arrivals(args) -> int:
+    from .arrivals import bench_arrivals
+
+    bench_arrivals(students=args.students, profile=args.profile)
+    return 0
 
 
 def _classroom(args) -> int:
@@ -173,6 +184,11 @@ def parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--dt", type=float, default=2.0, help="slot length in s (default 2)")
     p.set_defaults(func=_rotary)
+
+    p = sub.add_parser("arrivals", help="a class opening the link at once: the CPU of each arriving student, by part")
+    p.add_argument("--students", type=positive_int, default=8, help="students opening at once (default 8)")
+    p.add_argument("--profile", action="store_true", help="sample Voila's process with py-spy meanwhile")
+    p.set_defaults(func=_arrivals)
 
     p = sub.add_parser("classroom", help="load test: students in headless Chromium against a classroom server")
     p.add_argument("--students", type=positive_int, default=30, help="simulated students (default 30)")
