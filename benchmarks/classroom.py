@@ -21,6 +21,12 @@ timed from the start of the page's navigation, as Playwright sees it and by the 
 too (whose origin is that start): the bench's own view adds the time it takes, through
 Playwright on the same loaded cores, to start the page and to see the figure.
 
+With ``--server hub`` the same class runs against a JupyterHub on this machine
+(``deploy/jupyterhub_config.py``, started by :mod:`benchmarks.hub`): each student signs in with an
+account of their own, their first load is timed from the sign-in (the hub spawns their server), and
+after the run the bench waits for the hub's culler to stop every server; ``--server both`` runs the
+class server and then the hub, one after the other.
+
 Printed and returned: time to first figure and time from a change to the updated figure
 (median, 95th percentile, worst), the class's cache hit rate over the run, errors (an
 error state, a timeout, a script error or a traceback on a page, and the lines of the
@@ -752,6 +758,9 @@ def bench_classroom(
     spares : int
         The server's :attr:`~ueejam.classroom.server.ServerSettings.spares`: kernels kept ready once the
         class has started (0: none, a page past the pool starts a kernel of its own).
+    server : {"classroom", "hub"}
+        Where the class is served (:data:`SERVERS`): the class server, or a JupyterHub with a server per
+        student (its culler's idle timeout :data:`HUB_CULL_S`; ``spares`` and ``cull_idle_s`` do not apply).
 
     Returns
     -------
