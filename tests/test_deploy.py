@@ -175,3 +175,20 @@ def test_the_ci_script_installs_the_hub_s_requirements_pinned():
     pins = [line for line in (DEPLOY / "requirements-hub.txt").read_text().splitlines() if line and line[0] != "#"]
     assert pins and all("==" in line for line in pins)
     assert any(line.startswith("jupyterhub==") for line in pins)
+
+
+def test_a_hub_s_log_errors_are_those_between_its_start_and_its_stop():
+    from benchmarks.classroom import HUB_RUNNING, HUB_STOPPING, server_log_errors
+
+    log = "\n".join(
+        [
+            "[E 01 configurable_http_proxy] 404 GET /hub/login",  # the proxy before the hub's route: not counted
+            f"[I 02 JupyterHub app] {HUB_RUNNING} http://127.0.0.1:8000",
+            "[I 03 ServerApp] Kernel started",
+            "[E 04 ServerApp] Uncaught exception GET /user/ann/api/kernels",
+            f"[I 05 JupyterHub app] Received signal SIGTERM, {HUB_STOPPING}...",
+            "[E 06 ServerApp] stopping",
+        ]
+    )
+    assert server_log_errors(log, hub=True) == ["[E 04 ServerApp] Uncaught exception GET /user/ann/api/kernels"]
+    assert server_log_errors(log) == []  # a class server's log has other marks
