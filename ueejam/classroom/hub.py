@@ -167,10 +167,12 @@ NODE_RESERVED = 0.1
 
 
 def hub_record(path: str | Path = HUB_RECORDS, server: str = "hub") -> dict:
-    """The largest recorded class of ``server`` ("hub" or "classroom") in the hub bench's records."""
-    records = [r for r in json.loads(Path(path).read_text()) if r.get("server", "classroom") == server]
+    """The largest recorded class of ``server`` ("hub" or "classroom") without an error in the hub bench's records."""
+    records = [
+        r for r in json.loads(Path(path).read_text()) if r.get("server", "classroom") == server and r["errors"] == 0
+    ]
     if not records:
-        raise ValueError(f"no {server} run recorded in {path}")
+        raise ValueError(f"no {server} run without errors recorded in {path}")
     return max(records, key=lambda r: (r["students"], r["behaviour"] == "real"))
 
 
