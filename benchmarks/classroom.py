@@ -135,8 +135,10 @@ HUB_RUNNING = "JupyterHub is now running at"
 #: What the hub logs when it is told to stop: the end of the class in its log.
 HUB_STOPPING = "initiating shutdown"
 #: The hub's idle time before the culler stops a student's server: longer than a student's pause between
-#: two changes (:data:`INTERVAL_S`), which the hub does not see as activity.
-HUB_CULL_S = 60
+#: two changes (:data:`INTERVAL_S`), which the hub does not see as activity, and than a server's first
+#: page takes when a class arrives at once (with 60 s, 30 students arriving on a loaded machine had
+#: servers stopped under pages still loading: "424" on the page).
+HUB_CULL_S = 120
 #: Where a class is served: the class server (``python -m ueejam classroom``), or a JupyterHub with a server
 #: per student (``deploy/jupyterhub_config.py``).
 SERVERS = ("classroom", "hub")

@@ -123,10 +123,11 @@ def student_name(index: int) -> str:
 
 async def login(page, hub: Hub, student: str, timeout_s: float) -> None:
     """Sign ``student`` in on the hub's page (async Playwright): the hub spawns their server and opens the app."""
-    await page.goto(f"{hub.url}/hub/login", timeout=timeout_s * 1000)
-    await page.fill("#username_input", student)
-    await page.fill("#password_input", PASSWORD)
-    await page.click("#login_submit")
+    timeout = timeout_s * 1000  # a hub busy with a class's spawns answers slowly: not Playwright's 30 s
+    await page.goto(f"{hub.url}/hub/login", timeout=timeout)
+    await page.fill("#username_input", student, timeout=timeout)
+    await page.fill("#password_input", PASSWORD, timeout=timeout)
+    await page.click("#login_submit", timeout=timeout)
 
 
 #: Where the hub's bench keeps its records (with the class server's of the same command): the book's
