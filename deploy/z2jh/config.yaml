@@ -61,7 +61,7 @@ singleuser:
     guarantee: 368M
     limit: 832M
   cpu:
-    guarantee: 0.15
+    guarantee: 0.1
     limit: 1
   storage:
     type: dynamic
