@@ -1,4 +1,4 @@
-"""``python -m benchmarks {solver,compile,explorer,robust,channel,rotary,classroom}``: ueejam's benchmarks.
+"""``python -m benchmarks {solver,compile,explorer,robust,channel,rotary,classroom,arrivals}``: ueejam's benchmarks.
 
 Run from the root of the repository.
 
@@ -10,7 +10,9 @@ Run from the root of the repository.
   against free space
 - channel: a LoS/NLoS Max-EE solve of a Table I case against the free-space one (:mod:`benchmarks.channel`)
 - rotary: a rotary-wing Max-EE solve of each Table I case against the fixed-wing one (:mod:`benchmarks.rotary`)
-- classroom: a class of students in headless Chromium against a classroom server (:mod:`benchmarks.classroom`)
+- classroom: a class of students in headless Chromium against a classroom server (:mod:`benchmarks.classroom`),
+  or against a JupyterHub with a server per student (``--server hub``, :mod:`benchmarks.hub`)
+- arrivals: a class opening the link at the same moment, the CPU of each arrival by part (:mod:`benchmarks.arrivals`)
 
 Each prints the host gauge first (:mod:`benchmarks.host`).
 """
@@ -68,15 +70,40 @@ def _rotary(args) -> int:
     return run_bench_rotary(cases=tuple(args.case or PAPER_CASES), dt=args.dt)
 
 
+def _arrivals(args) -> int:
+    from .arrivals import bench_arrivals
+
+    bench_arrivals(students=args.students, profile=args.profile)
+    return 0
+
+
 def _classroom(args) -> int:
     from ueejam.classroom.records import RECORDS, save_record
 
+    from .classroom import SERVERS
+    from .hub import HUB_RECORDS, save_comparison
+
+    servers = SERVERS if args.server == "both" else (args.server,)
+    records = [_classroom_runs(args, server) for server in servers]
+    if args.record is not None:
+        if args.server == "classroom":
+            path = Path(args.record) if args.record else RECORDS
+            save_record(records[0], path)
+        else:  # the hub's runs, beside the class server's of the same command when both ran
+            path = Path(args.record) if args.record else HUB_RECORDS
+            save_comparison(records, path)
+        print(f"recorded in {path}")
+    return 1 if any(r["errors"] for r in records) else 0
+
+
+def _classroom_runs(args, server: str) -> dict:
+    """``args.repeat`` runs of the class on ``server``, as one record."""
     from .classroom import bench_classroom, record_of
 
     outs = []
     for run in range(args.repeat):
-        if args.repeat > 1:
-            print(f"\nrun {run + 1} of {args.repeat}")
+        if args.repeat > 1 or args.server == "both":
+            print(f"\n{server}: run {run + 1} of {args.repeat}")
         try:
             outs.append(
                 bench_classroom(
@@ -87,6 +114,7 @@ def _classroom(args) -> int:
                     slots=args.slots,
                     behaviour=args.behaviour,
                     spares=args.spares,
+                    server=server,
                 )
             )
         except BaseException:
@@ -97,13 +125,9 @@ def _classroom(args) -> int:
             raise
     record = record_of(outs, args.minutes, args.seed, args.invalid)
     if args.repeat > 1:
-        print(f"\n{args.repeat} runs of {args.students} students (p95 of each run, s):")
+        print(f"\n{args.repeat} runs of {args.students} students on {server} (p95 of each run, s):")
         _print_runs(record)
-    if args.record is not None:
-        path = Path(args.record) if args.record else RECORDS
-        save_record(record, path)
-        print(f"recorded in {path}")
-    return 1 if record["errors"] else 0
+    return record
 
 
 def _print_runs(record: dict) -> None:
@@ -185,6 +209,11 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--dt", type=float, default=2.0, help="slot length in s (default 2)")
     p.set_defaults(func=_rotary)
 
+    p = sub.add_parser("arrivals", help="a class opening the link at once: the CPU of each arriving student, by part")
+    p.add_argument("--students", type=positive_int, default=8, help="students opening at once (default 8)")
+    p.add_argument("--profile", action="store_true", help="sample Voila's process with py-spy meanwhile")
+    p.set_defaults(func=_arrivals)
+
     p = sub.add_parser("classroom", help="load test: students in headless Chromium against a classroom server")
     p.add_argument("--students", type=positive_int, default=30, help="simulated students (default 30)")
     p.add_argument("--minutes", type=float, default=3.0, help="length of the run (default 3)")
@@ -206,6 +235,14 @@ def parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--slots", type=positive_int, default=None, help="solves at a time (default: one per CPU core)")
     p.add_argument(
+        "--server",
+        choices=("classroom", "hub", "both"),
+        default="classroom",
+        help="classroom: python -m ueejam classroom (default); hub: a JupyterHub with a server per student "
+        "(deploy/jupyterhub_config.py; pip install -r deploy/requirements-hub.txt); both: the two, one after "
+        "the other, recorded side by side",
+    )
+    p.add_argument(
         "--repeat",
         type=positive_int,
         default=1,
@@ -217,7 +254,8 @@ def parser() -> argparse.ArgumentParser:
         const="",
         default=None,
         metavar="PATH",
-        help="keep the run's figures in PATH (default: benchmarks/results/classroom-bench.json, which the book shows)",
+        help="keep the run's figures in PATH (default: benchmarks/results/classroom-bench.json, which the book "
+        "shows; with --server hub or both, benchmarks/results/hub-bench.json)",
     )
     p.set_defaults(func=_classroom)
     return top

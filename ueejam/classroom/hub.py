@@ -1,0 +1,311 @@
+"""The explorer on a JupyterHub: Voila inside each student's own single-user server.
+
+``deploy/jupyterhub_config.py`` (one machine) and ``deploy/z2jh/config.yaml`` (Kubernetes,
+the Zero to JupyterHub chart) build on the pieces here, so the hub serves the explorer as
+``python -m ueejam classroom`` does:
+
+- **The same page.** Every student's server opens on :data:`DEFAULT_URL`, the app notebook
+  (:data:`ueejam.classroom.server.NOTEBOOK`, copied into the student's home at each spawn by
+  :func:`install_app`) rendered by Voila's jupyter_server extension with the class's template
+  (:data:`ueejam.classroom.server.TEMPLATE`: no request to another host), found through
+  ``JUPYTER_PATH`` (:func:`singleuser_environment`), and Voila's settings of the class server
+  (:func:`singleuser_args`).
+- **A reload keeps the student's settings.** In a single-user server Voila's extension has
+  no pool of pre-run kernels (that is its standalone app's), so a reload runs the notebook in
+  a fresh kernel. The explorer keeps the student's last solved settings in a file of their own
+  (:data:`ENV_SETTINGS`, in their home: :mod:`ueejam.classroom.settings`) and starts from them;
+  the figure then comes from the class's results. A refused setting is never kept: it stays
+  in that student's page only, and a reload shows their last good result.
+- **Limits per student from the bench's measurements** (:func:`student_limits`): memory for
+  the single-user server and two explorer kernels (a reload's new kernel starts before the old
+  one's page has gone), CPU for one solve at a time.
+
+On one machine every student's server runs as the hub's user
+(``SimpleLocalProcessSpawner``), so the class shares one result directory and one solve
+queue (:data:`ueejam.classroom.server.ENV_DIR`), as under ``ueejam classroom``; see
+``book/classroom.md`` for what that trusts the students with, and the Kubernetes choice.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import shutil
+from dataclasses import dataclass
+from pathlib import Path
+
+from .records import RECORDS
+from .server import (
+    _THREAD_VARS,
+    ENV_DIR,
+    ENV_SLOTS,
+    IOPUB_TIMEOUT_S,
+    JUPYTER_DATA,
+    LAB_ONLY_EXTENSIONS,
+    NOTEBOOK,
+    TEMPLATE,
+)
+from .settings import ENV_SETTINGS, SETTINGS_NAME
+
+#: The app's file name in a student's home (and so in the Voila address).
+APP_NAME = NOTEBOOK.name
+#: Where each student's server opens: the app, rendered by Voila's server extension.
+DEFAULT_URL = f"/voila/render/{APP_NAME}"
+#: Explorer kernels a student may hold at once: the page's, and a reload's new one while the old
+#: one is still shutting down (its page's unload request).
+KERNELS_PER_STUDENT = 2
+#: Headroom on a student's measured memory for the limit (a larger figure, a second tab).
+MEMORY_HEADROOM = 1.5
+
+
+def singleuser_args() -> list[str]:
+    """The single-user server's command-line options: Voila's extension set as the class server sets Voila."""
+    return [
+        f"--ServerApp.default_url={DEFAULT_URL}",
+        f"--VoilaConfiguration.template={TEMPLATE}",
+        "--VoilaConfiguration.show_tracebacks=False",
+        # JupyterLab extensions that expect JupyterLab's shell fail on Voila's page (console errors)
+        f"--VoilaConfiguration.extension_denylist={json.dumps(list(LAB_ONLY_EXTENSIONS))}",
+        f"--VoilaExecutor.iopub_timeout={IOPUB_TIMEOUT_S:g}",
+        "--VoilaExecutor.raise_on_iopub_timeout=True",
+    ]
+
+
+def singleuser_environment(class_dir: str | Path | None, slots: int) -> dict[str, str]:
+    """Environment of every student's server (so of their kernels): the template's path, one thread
+    per kernel, and the class's shared directory and solve slots (``class_dir`` None: none shared)."""
+    if isinstance(slots, bool) or not isinstance(slots, int) or slots < 1:
+        raise ValueError(f"slots must be an integer >= 1, got {slots!r}")
+    env = {name: "1" for name in _THREAD_VARS}
+    env["JUPYTER_PATH"] = os.pathsep.join(p for p in (str(JUPYTER_DATA), os.environ.get("JUPYTER_PATH")) if p)
+    package_root = str(Path(__file__).resolve().parents[2])  # the kernels import this ueejam, as the hub does
+    env["PYTHONPATH"] = os.pathsep.join(p for p in (package_root, os.environ.get("PYTHONPATH")) if p)
+    if class_dir is not None:
+        env.update({ENV_DIR: str(class_dir), ENV_SLOTS: str(slots), "UEEJAM_CACHE_DIR": str(class_dir)})
+    return env
+
+
+def settings_path(home: str | Path) -> Path:
+    """Where a student's explorer keeps its last solved settings: ``.ueejam/`` in their home."""
+    return Path(home) / ".ueejam" / SETTINGS_NAME
+
+
+def install_app(home: str | Path) -> Path:
+    """Copy the app notebook into a student's home (replacing an older copy); returns its path."""
+    home = Path(home)
+    home.mkdir(parents=True, exist_ok=True)
+    target = home / APP_NAME
+    shutil.copyfile(NOTEBOOK, target)
+    return target
+
+
+def student_environment(home: str | Path) -> dict[str, str]:
+    """The variables of one student's server: where their explorer keeps its settings (:data:`ENV_SETTINGS`)."""
+    return {ENV_SETTINGS: str(settings_path(home))}
+
+
+@dataclass(frozen=True)
+class StudentLimits:
+    """One student's guarantee and limit of memory (bytes) and CPU (cores), and where they come from."""
+
+    mem_guarantee: int
+    mem_limit: int
+    cpu_guarantee: float
+    cpu_limit: float
+    kernel_mb: float
+    server_mb: float
+    cpu_cores_average: float
+
+    def spawner_config(self) -> dict:
+        """As JupyterHub's ``Spawner`` traits (``mem_limit``... ), for ``c.Spawner``."""
+        return dict(
+            mem_guarantee=self.mem_guarantee,
+            mem_limit=self.mem_limit,
+            cpu_guarantee=self.cpu_guarantee,
+            cpu_limit=self.cpu_limit,
+        )
+
+
+def student_limits(record: dict | None = None) -> StudentLimits:
+    """Memory and CPU per student, from a recorded class on a hub (default: :func:`hub_record`).
+
+    - memory guarantee: the student's single-user server (the run's median, ``singleuser_rss_mb``)
+      and one explorer kernel (the run's median, ``kernel_rss_mb``), rounded up to 16 MiB: what a
+      student uses;
+    - memory limit: the server and :data:`KERNELS_PER_STUDENT` kernels, times :data:`MEMORY_HEADROOM`,
+      rounded up to 64 MiB: a reload's two kernels at once, and a larger figure;
+    - CPU guarantee: the run's CPU per student (``cpu_per_student``, CPU-s per minute, the hub and
+      every server and kernel) as cores, rounded up to 0.05: what a student used on average;
+    - CPU limit: one core, what one solve uses (one thread per kernel): a student never waits for
+      their own share while the machine has cores free.
+    """
+    if record is None:
+        record = hub_record()
+    kernel_mb = float(record["kernel_rss_mb"])
+    server_mb = float(record["singleuser_rss_mb"])
+    average = float(record["cpu_per_student"]) / 60
+    mib = 1024**2
+    server, kernel = server_mb * 1e6 / mib, kernel_mb * 1e6 / mib  # the bench's MB (10^6 bytes) in MiB
+    limit_mib = 64 * math.ceil(MEMORY_HEADROOM * (server + KERNELS_PER_STUDENT * kernel) / 64)
+    return StudentLimits(
+        mem_guarantee=int(16 * math.ceil((server + kernel) / 16) * mib),
+        mem_limit=int(limit_mib * mib),
+        cpu_guarantee=round(math.ceil(average / 0.05) * 0.05, 2),
+        cpu_limit=1.0,
+        kernel_mb=kernel_mb,
+        server_mb=server_mb,
+        cpu_cores_average=average,
+    )
+
+
+#: The hub bench's records (``python -m benchmarks classroom --server both --record``), beside the class
+#: server's (:data:`ueejam.classroom.records.RECORDS`), in the repository, not in the wheel.
+HUB_RECORDS = RECORDS.with_name("hub-bench.json")
+#: The share of a node's cores and memory kept for the system rather than for students' pods.
+NODE_RESERVED = 0.1
+
+
+def hub_record(path: str | Path = HUB_RECORDS, server: str = "hub") -> dict:
+    """The largest recorded class of ``server`` ("hub" or "classroom") without an error in the hub bench's records."""
+    records = [
+        r for r in json.loads(Path(path).read_text()) if r.get("server", "classroom") == server and r["errors"] == 0
+    ]
+    if not records:
+        raise ValueError(f"no {server} run without errors recorded in {path}")
+    return max(records, key=lambda r: (r["students"], r["behaviour"] == "real"))
+
+
+@dataclass(frozen=True)
+class ClusterSizing:
+    """What a class needs on Kubernetes (one pod per student), from :class:`StudentLimits`."""
+
+    students: int
+    memory_guaranteed_gib: float
+    memory_limits_gib: float
+    cpu_guaranteed: float
+    cpu_busy_average: float
+    nodes: int
+    node_cores: float
+    node_memory_gib: float
+
+
+def cluster_sizing(
+    students: int, limits: StudentLimits, node_cores: float = 4.0, node_memory_gib: float = 16.0
+) -> ClusterSizing:
+    """Nodes of ``node_cores`` and ``node_memory_gib`` for ``students`` pods, each with its guarantees.
+
+    Kubernetes places a pod where its guarantees fit, so the nodes must hold every student's memory
+    and CPU guarantee; :data:`NODE_RESERVED` of each node is left to the system (the kubelet, the
+    image puller). The busy cores on average are the measured CPU per student times the class.
+    """
+    if isinstance(students, bool) or not isinstance(students, int) or students < 1:
+        raise ValueError(f"students must be an integer >= 1, got {students!r}")
+    gib = 1024**3
+    memory = students * limits.mem_guarantee / gib
+    cpu = students * limits.cpu_guarantee
+    usable_cores, usable_gib = node_cores * (1 - NODE_RESERVED), node_memory_gib * (1 - NODE_RESERVED)
+    return ClusterSizing(
+        students=students,
+        memory_guaranteed_gib=memory,
+        memory_limits_gib=students * limits.mem_limit / gib,
+        cpu_guaranteed=cpu,
+        cpu_busy_average=students * limits.cpu_cores_average,
+        nodes=max(math.ceil(memory / usable_gib), math.ceil(cpu / usable_cores), 1),
+        node_cores=node_cores,
+        node_memory_gib=node_memory_gib,
+    )
+
+
+def sizing_table(students: int = 200, record: dict | None = None) -> str:
+    """The Markdown table of ``book/hub-sizing.md``: one student's limits, and a class of ``students``."""
+    record = record if record is not None else hub_record()
+    lim = student_limits(record)
+    size = cluster_sizing(students, lim)
+    mib = 1024**2
+    rows = [
+        ("one student's server, without its kernel (median RSS)", f"{lim.server_mb:.0f} MB"),
+        ("one explorer kernel (median RSS)", f"{lim.kernel_mb:.0f} MB"),
+        ("CPU per student (average over the run)", f"{lim.cpu_cores_average:.3f} cores"),
+        ("memory guarantee / limit per student", f"{lim.mem_guarantee / mib:.0f} MiB / {lim.mem_limit / mib:.0f} MiB"),
+        ("CPU guarantee / limit per student", f"{lim.cpu_guarantee:g} / {lim.cpu_limit:g} cores"),
+        (
+            f"{students} students: memory guaranteed (sum of the limits)",
+            f"{size.memory_guaranteed_gib:.0f} GiB ({size.memory_limits_gib:.0f} GiB)",
+        ),
+        (
+            f"{students} students: cores guaranteed (busy on average)",
+            f"{size.cpu_guaranteed:.0f} ({size.cpu_busy_average:.1f})",
+        ),
+        (f"nodes of {size.node_cores:g} cores and {size.node_memory_gib:g} GiB", f"{size.nodes}"),
+    ]
+    source = f"the hub's run of {record['students']} {record['behaviour']} students ({record['date'][:10]})"
+    lines = [f"| measured in {source} | |", "| --- | --- |", *(f"| {a} | {b} |" for a, b in rows)]
+    return "\n".join(lines) + "\n"
+
+
+#: Flight times pre-warmed for an image (``--prewarm``): the app's own and a coarse grid around it.
+PREWARM_T = (160.0, 180.0, 200.0, 220.0, 240.0)
+
+
+def prewarm(directory: str | Path, flight_times: tuple[float, ...] = PREWARM_T) -> dict[str, int]:
+    """Solve the app's first setting and ``flight_times`` into a class directory (results and figures).
+
+    Run once where an image is built (``deploy/z2jh/Dockerfile``); each student's server copies the
+    directory into a class directory of their own at start (``deploy/z2jh/config.yaml``), so no
+    student's first figure, nor a change of T on that grid, needs a solve. Returns the lookups counted.
+    """
+    os.environ[ENV_DIR] = str(directory)
+    from .server import Classroom
+    from .widgets import explorer
+
+    app = explorer(T=flight_times[len(flight_times) // 2], dt=2.0)
+    try:
+        if not app.wait(timeout=1800) or app.state != "ready":
+            raise RuntimeError(f"pre-warming failed: {app.message}")
+        for T in flight_times:
+            app.T.value = T
+            if not app.wait(timeout=1800) or app.state != "ready":
+                raise RuntimeError(f"pre-warming T = {T:g} s failed: {app.message}")
+    finally:
+        app.close()
+    return Classroom(directory).results.lookups()
+
+
+def start_student(home: str | Path, prewarmed: str | Path) -> Path:
+    """At a student's server start: the app in their home, and a class directory of their own (returned)
+    seeded with the pre-warmed results and figures (``prewarmed``, read only; none is replaced)."""
+    from ..cache import private_directory
+
+    install_app(home)
+    target = private_directory(Path(home) / ".ueejam" / "class")
+    results = target / "results"
+    results.mkdir(mode=0o700, exist_ok=True)
+    for entry in sorted((Path(prewarmed) / "results").glob("*")):
+        if entry.suffix in (".pkl", ".png") and not (results / entry.name).exists():
+            shutil.copyfile(entry, results / entry.name)
+    return target
+
+
+def _main(argv: list[str] | None = None) -> int:
+    import argparse
+
+    parser = argparse.ArgumentParser(prog="python -m ueejam.classroom.hub", description=__doc__.splitlines()[0])
+    group = parser.add_mutually_exclusive_group(required=True)
+    group.add_argument("--prewarm", metavar="DIR", help="solve the app's settings into the class directory DIR")
+    group.add_argument(
+        "--start-student", metavar="HOME", help="put the app in HOME and seed its class directory (--from)"
+    )
+    parser.add_argument("--from", dest="source", metavar="DIR", help="the pre-warmed class directory")
+    args = parser.parse_args(argv)
+    if args.prewarm:
+        print(f"pre-warmed {args.prewarm}: {prewarm(args.prewarm)}")
+    else:
+        if not args.source:
+            parser.error("--start-student needs --from DIR (the pre-warmed class directory)")
+        print(f"class directory {start_student(args.start_student, args.source)}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(_main())
