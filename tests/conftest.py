@@ -132,8 +132,9 @@ def built_book(book_builds):
     from book_support import not_from_cache
 
     out, code, log = book_builds.wait("html")
-    assert code == 0, log[-5000:]
-    assert not re.search(r": WARNING: ", log), "\n".join(line for line in log.splitlines() if ": WARNING: " in line)
+    warnings = "\n".join(line for line in log.splitlines() if "WARNING" in line or "ERROR" in line)
+    assert code == 0, f"{warnings}\n...\n{log[-3000:]}"  # the warnings first: the log's tail lists images
+    assert not re.search(r": WARNING: ", log), warnings
     assert not not_from_cache(log, book_builds.tree), "executed again instead of read from the cache"
     print(f"\nthe book: {log.strip().splitlines()[-1]}")
     return out / "html"

@@ -75,7 +75,7 @@ def test_system_model(executed):
 
 def test_roadmap_prints_the_paper_constraint_list(executed):
     g = glued(executed("roadmap")[0])
-    assert g["rm_keys_match"] is True and g["rm_all_dcp"] is True
+    # the keys against the letter's list and the DCP certificate are asserted on the page itself (cell 8)
     assert g["rm_paper_vars"] == (9 + g["rm_M"]) * g["rm_N"] and g["rm_M"] == 3
     assert g["rm_cvxpy_vars"] == g["rm_paper_vars"] + g["rm_N"]  # Theta and the epigraph w[n]
     assert g["rm_clarabel_vars"] > g["rm_cvxpy_vars"]

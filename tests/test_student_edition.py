@@ -12,7 +12,8 @@ must not see there:
   the page does not show the same words outside its solutions;
 - every glue value computed in a solution's cells: its name (a page that cites it) and its
   value as rendered (in the formats the book's glue roles give it), where the value is
-  distinctive enough to be found only where it leaked;
+  distinctive enough to be found only where it leaked, and the committed pages do not show
+  the same words outside their solutions (a table's heading, the statement's own wording);
 - the outputs of the check cells (in the full build they ran on the solution's answer).
 
 Nothing is planted: the secrets come from the committed notebooks and their executed
@@ -170,7 +171,7 @@ def secrets(pages: dict[str, nbformat.NotebookNode]) -> list[Secret]:
                     found += [
                         Secret(page, sol.label, "glue value", r)
                         for r in renderings(text, formats.get(name, {""}))
-                        if distinctive(r) and r not in outside
+                        if distinctive(r) and r not in outside and normal(r) not in shown  # shown: no leak
                     ]
     return found
 
