@@ -97,6 +97,8 @@ class Clarabel(CLARABEL):
 
     @classmethod
     def format_constraints(cls, problem, exp_cone_order):
+        """cvxpy's formatted problem, its tensor's cone rows reordered by :func:`cone_row_order` (cvxpy's own
+        method for other cones)."""
         order = cone_row_order(problem.constraints)
         if order is None:
             return super().format_constraints(problem, exp_cone_order)

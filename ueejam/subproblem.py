@@ -435,6 +435,7 @@ def shape_key(scenario: Scenario, objective: str, bound_height: bool) -> tuple:
 #: ``python -m benchmarks compile``), so the 16 stay below 100 MB, and the tracking QPs of
 #: :mod:`ueejam.initial` (16 more, of the kinematics alone) below that again.
 COMPILED_CACHE_SIZE = 16
+#: The compiled subproblems of :func:`compiled`.
 COMPILED = CompiledCache(COMPILED_CACHE_SIZE)
 
 

@@ -119,7 +119,7 @@ class ExplorerApp:
 
     def __init__(self, explorer: Explorer | None = None, *, start: bool = True, settings_path=None):
         self.explorer = explorer if explorer is not None else Explorer()
-        #: where each solved setting is kept for a reload (:mod:`ueejam.classroom.settings`), or None
+        #: where each solved setting is kept for a reload (``ueejam.classroom.settings``), or None
         self.settings_path = settings_path
         ex = self.explorer
         self._want_cold = False
@@ -439,7 +439,7 @@ def explorer(base: Scenario | None = None, **params: Any) -> ExplorerApp:
 
     In a kernel started by ``python -m ueejam classroom`` the explorer joins the class
     (``ueejam.classroom.server.Classroom.from_environment``): shared results, queued solves.
-    With a settings file (:data:`ueejam.classroom.settings.ENV_SETTINGS`, set on a hub for each
+    With a settings file (``ueejam.classroom.settings.ENV_SETTINGS``, set on a hub for each
     student) it starts from the student's last solved settings and keeps each new one there.
 
     Examples
