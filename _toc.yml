@@ -31,7 +31,7 @@ parts:
     chapters:
       - file: notebooks/explorer
       - file: book/classroom
-      - file: book/performance
+      - file: notebooks/performance
       - file: book/errata
       - file: notebooks/modelling-choices
   - caption: Reference
