@@ -45,6 +45,7 @@ MIN_CONTRAST = 4.5
 #: Pages whose notebooks show no figure.
 NO_FIGURE = (  # pages of tables
     "notebooks/table1.html",
+    "notebooks/performance.html",
     "notebooks/modelling-choices.html",
     "notebooks/roadmap.html",
     "notebooks/beyond-algorithm1.html",

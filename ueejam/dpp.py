@@ -106,6 +106,6 @@ class CompiledCache:
         return len(self._entries)
 
 
-#: Where ``python -m benchmarks compile --record`` keeps its figures, in the repository beside the
-#: package (not in the wheel); the book's performance page reads them.
+# Where ``python -m benchmarks compile --record`` keeps its figures, in the repository beside the
+# package (not in the wheel); the book's performance page reads them.
 COMPILE_RECORD = Path(__file__).resolve().parents[1] / "benchmarks" / "results" / "compile-bench.json"
