@@ -66,7 +66,9 @@ def test_stale_notebooks_run_in_parallel_and_are_then_found_in_the_cache(tmp_pat
         # Seen in 2 of 4 full runs on a loaded machine (2026-12-22): a notebook that ran without error was left
         # without a result (cause not found yet); the build then runs it as it reads it. One more parallel run
         # must cache it.
-        warnings.warn("a notebook that ran was left without a cached result; ran the stale ones again", UserWarning, stacklevel=1)
+        warnings.warn(
+            "a notebook that ran was left without a cached result; ran the stale ones again", UserWarning, stacklevel=1
+        )
         _execute_stale(None, env, set(notebooks))
 
     assert stale_notebooks(cache, executed) == [notebooks["bad"]]  # a failure leaves no result behind
