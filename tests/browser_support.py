@@ -83,23 +83,7 @@ def chromium_page(
             try:
                 page = browser.new_page(viewport={"width": width, "height": height})
                 page.set_default_timeout(timeout_ms)
-                page.blocked_requests = []
-                page.console_errors = []
-                page.on("console", lambda m: m.type == "error" and page.console_errors.append((page.url, m.text)))
-                page.on("pageerror", lambda exc: page.console_errors.append((page.url, str(exc))))
-                page.on(  # the console's "Failed to load resource" does not say which: name it
-                    "response",
-                    lambda r: r.status >= 400 and page.console_errors.append((page.url, f"HTTP {r.status}: {r.url}")),
-                )
-
-                def route(r) -> None:
-                    if _is_local(r.request.url):
-                        r.continue_()
-                    else:
-                        page.blocked_requests.append(r.request.url)
-                        r.abort()
-
-                page.route("**/*", route)
+                watch(page)
                 yield page
             finally:
                 browser.close()
@@ -206,3 +190,25 @@ _COLOURS_JS = r"""els => els.filter(e => e.innerText.trim()).map(e => {
 def text_contrasts(page, selector: str) -> list[tuple[str, float]]:
     """(text, contrast ratio of its colour against its background) of each non-empty element matched."""
     return [(c["text"], contrast_ratio(c["fg"], c["bg"])) for c in page.eval_on_selector_all(selector, _COLOURS_JS)]
+
+
+def watch(page):
+    """Record ``page``'s console errors, failed responses (``page.console_errors``) and its requests to other
+    hosts, which are refused (``page.blocked_requests``); returns the page."""
+    page.blocked_requests, page.console_errors = [], []
+    page.on("console", lambda m: m.type == "error" and page.console_errors.append((page.url, m.text)))
+    page.on("pageerror", lambda exc: page.console_errors.append((page.url, str(exc))))
+    page.on(  # the console's "Failed to load resource" does not say which: name it
+        "response",
+        lambda r: r.status >= 400 and page.console_errors.append((page.url, f"HTTP {r.status}: {r.url}")),
+    )
+
+    def route(r) -> None:
+        if _is_local(r.request.url):
+            r.continue_()
+        else:
+            page.blocked_requests.append(r.request.url)
+            r.abort()
+
+    page.route("**/*", route)
+    return page

@@ -17,9 +17,9 @@ import os
 import time
 
 import pytest
-from browser_support import chromium_page, require_chromium
+from browser_support import chromium_page, require_chromium, watch
 
-from benchmarks.classroom import _STATE, _STATE_JS, HUB_CULL_S, INVALID, _free_ports, is_local, server_log_errors
+from benchmarks.classroom import _STATE, _STATE_JS, HUB_CULL_S, INVALID, _free_ports, server_log_errors
 from benchmarks.hub import HUB_MISSING, PASSWORD, hub_installed, hub_servers, start_hub, stop_hub, wait_for_hub
 from ueejam.classroom.hub import settings_path
 
@@ -44,20 +44,7 @@ def _second_student(page):
     """A page in a browser context of its own (its own cookies: another account), watched as ``page`` is."""
     other = page.context.browser.new_context(viewport=page.viewport_size).new_page()
     other.set_default_timeout(APP_TIMEOUT_MS)
-    other.blocked_requests, other.console_errors = [], []
-    other.on("console", lambda m: m.type == "error" and other.console_errors.append((other.url, m.text)))
-    other.on("pageerror", lambda exc: other.console_errors.append((other.url, str(exc))))
-    other.on("response", lambda r: r.status >= 400 and other.console_errors.append((other.url, f"HTTP {r.status}")))
-
-    def route(r) -> None:
-        if is_local(r.request.url):
-            r.continue_()
-        else:
-            other.blocked_requests.append(r.request.url)
-            r.abort()
-
-    other.route("**/*", route)
-    return other
+    return watch(other)
 
 
 def _sign_in(page, hub, student: str) -> None:
