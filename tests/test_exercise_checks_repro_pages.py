@@ -299,15 +299,15 @@ def price_gain(scenario, cache, **kw):
 
 
 def test_rb_ex_static(robust_page):
-    from ueejam.robust import placement_efficiency, sample_placements
+    from ueejam.robust import sample_placements, table1_placement_efficiency
 
     p = robust_page
     t = np.linspace(0, 2 * np.pi, 73)[:-1]
     ring = 100.0 * np.column_stack([np.cos(t), np.sin(t)])
     idx = np.stack(np.meshgrid(np.arange(72), np.arange(72), indexing="ij"), axis=-1).reshape(-1, 2)
     sol = p["robust_mc"]
-    ee = placement_efficiency(p["s_mc"], sol.q, sol.v, sol.a, p["base"].jammer_array[None] + ring[idx])
-    sampled = placement_efficiency(p["s_mc"], sol.q, sol.v, sol.a, sample_placements(p["s_mc"], 200, 1)).min()
+    ee = table1_placement_efficiency(p["s_mc"], sol.q, sol.v, sol.a, p["base"].jammer_array[None] + ring[idx])
+    sampled = table1_placement_efficiency(p["s_mc"], sol.q, sol.v, sol.a, sample_placements(p["s_mc"], 200, 1)).min()
     worst = ueejam.evaluate_worst_case(p["s_mc"], sol.q, sol.v, sol.a).table1_energy_efficiency
     assert_right_and_wrong(
         "rb-ex-static", p, {"answer_rb_static": ee.min()}, {"answer_rb_static": sampled}, {"answer_rb_static": worst}

@@ -48,6 +48,33 @@ def test_best_circle_against_a_brute_force_grid(case):
     assert best.speed**2 / best.radius <= s.a_max * (1 + 1e-12)
 
 
+@pytest.mark.parametrize("dt", [0.5, 2.0])
+def test_circle_ee_is_the_physical_ee_of_flying_it(dt):
+    """``Circle.ee_bit_per_j`` is bits per joule, Metrics.energy_efficiency (kbit/J) times 1e3, whatever dt.
+
+    Table I's convention (no dt in the throughput) would make it 1/dt times that: 2x at 0.5 s, 0.5x at 2 s.
+    """
+    best = initial.best_circle(ueejam.paper_case(1), r_max=1000.0)
+    turns, T = 2, 4 * np.pi * best.radius / best.speed  # two whole turns at the circle's speed
+    s = ueejam.paper_case(1, T=dt * round(T / dt), dt=dt)
+    omega = 2 * np.pi * turns / s.T  # the angular speed that makes s.T exactly two turns
+    theta = omega * s.dt * np.arange(1, s.N + 1)
+    u = np.column_stack([np.cos(theta), np.sin(theta)])
+    w = np.column_stack([-np.sin(theta), np.cos(theta)])
+    V = omega * best.radius
+    q, v, a = np.asarray(s.source) + best.radius * u, V * w, -(V**2 / best.radius) * u
+    circle = initial.Circle(
+        best.center,
+        best.radius,
+        V,
+        initial.circle_rate(s, best.center, best.radius),
+        float(initial.circle_power(s, best.radius, V)),
+    )
+    m = ueejam.evaluate(s, q, v, a)
+    assert m.delta_k_j == pytest.approx(0.0, abs=1e-9)
+    assert 1e3 * m.energy_efficiency == pytest.approx(circle.ee_bit_per_j, rel=1e-4)  # slots against 360 angles
+
+
 def test_best_circle_without_room_to_turn():
     with pytest.raises(ValueError, match=r"r_max = 1 m is below the tightest turn v_min\^2 / a_max = 1.8 m"):
         initial.best_circle(ueejam.paper_case(1), r_max=1.0)

@@ -265,7 +265,7 @@ def test_robust_plays_no_part_without_a_disk(small):
 
 
 def test_monte_carlo_placements_lie_in_their_disks_and_match_evaluate(designs):
-    from ueejam.robust import placement_efficiency, sample_placements
+    from ueejam.robust import placement_efficiency, sample_placements, table1_placement_efficiency
 
     s, _, robust, _ = designs
     P = sample_placements(s, 500, seed=0)
@@ -275,16 +275,73 @@ def test_monte_carlo_placements_lie_in_their_disks_and_match_evaluate(designs):
     # uniform by area: a quarter of the draws within half the radius (binomial, 5 sigma)
     assert abs(np.mean(dist <= 50.0) - 0.25) < 5 * np.sqrt(0.25 * 0.75 / 1000)
     ee = placement_efficiency(s, robust.q, robust.v, robust.a, P)
+    ee1 = table1_placement_efficiency(s, robust.q, robust.v, robust.a, P)
     for k in (0, 7):
-        placed = s.replace(jammers=[tuple(p) for p in P[k]])
-        assert ee[k] == pytest.approx(
-            ueejam.evaluate(placed, robust.q, robust.v, robust.a).table1_energy_efficiency, rel=1e-12
-        )
-    assert np.all(ee >= ueejam.evaluate_worst_case(s, robust.q, robust.v, robust.a).table1_energy_efficiency)
+        placed = ueejam.evaluate(s.replace(jammers=[tuple(p) for p in P[k]]), robust.q, robust.v, robust.a)
+        assert ee[k] == pytest.approx(placed.energy_efficiency, rel=1e-12)
+        assert ee1[k] == pytest.approx(placed.table1_energy_efficiency, rel=1e-12)
+    assert np.all(ee >= robust.worst_case_metrics.energy_efficiency)
+    assert np.all(ee1 >= robust.worst_case_metrics.table1_energy_efficiency)
     with pytest.raises(ValueError, match=r"n must be an integer >= 1, got 0"):
         sample_placements(s, 0)
     with pytest.raises(ValueError, match=r"placements must have shape \(n, M, 2\) = \(n, 2, 2\), got \(3, 2\)"):
         placement_efficiency(s, robust.q, robust.v, robust.a, P[0:3, 0])
+    with pytest.raises(ValueError, match=r"placements must have shape \(n, M, 2\) = \(n, 2, 2\), got \(3, 2\)"):
+        table1_placement_efficiency(s, robust.q, robust.v, robust.a, P[0:3, 0])
+
+
+#: Relative rounding allowed below the worst case: a fixed placement cannot jam harder than the worst case.
+BOUND_RTOL = 1e-12
+
+
+@pytest.fixture(scope="module", params=[0.5, 2.0], ids=["dt=0.5", "dt=2"])
+def robust_at_dt(request):
+    """A robust Max EE design (T = 40 s, two jammers in 100 m disks) with slots of 0.5 s or 2 s."""
+    s = Scenario(T=40.0, dt=request.param, jammers=((0.0, 0.0), (200.0, 800.0)), jammer_radius=100.0)
+    return s, ueejam.solve(s, "max-ee")
+
+
+def worst_points(s, q):
+    """Placements (N, M, 2): in row n every jammer at the point of its disk nearest the UAV in slot n."""
+    d = q[:, None, :] - s.jammer_array[None]
+    return s.jammer_array[None] + s.jammer_radii[None, :, None] * d / np.linalg.norm(d, axis=-1, keepdims=True)
+
+
+def test_placement_efficiency_is_physical_and_bounded_by_worst_case_metrics(robust_at_dt):
+    """Issue 30: placement EE and ``worst_case_metrics.energy_efficiency`` are both dt sum R / E.
+
+    Table I's convention would put every placement 2x above the bound at dt = 0.5 s and 0.5x
+    below it at dt = 2 s; physical, each is above it and, at the worst points, within 20 %.
+    """
+    from ueejam.robust import placement_efficiency, sample_placements, table1_placement_efficiency
+
+    s, sol = robust_at_dt
+    wc = sol.worst_case_metrics
+    assert sol.options.robust and wc.energy_efficiency == pytest.approx(s.dt * wc.table1_energy_efficiency, rel=1e-12)
+    sampled = placement_efficiency(s, sol.q, sol.v, sol.a, sample_placements(s, 500, seed=0))
+    at_worst = placement_efficiency(s, sol.q, sol.v, sol.a, worst_points(s, sol.q))
+    for ee in (sampled, at_worst):
+        assert np.all(ee >= wc.energy_efficiency * (1 - BOUND_RTOL))
+    # near 1, not 2 or 0.5: the fixed placements nearest the bound (this design: about 1.08 at both dt)
+    assert at_worst.min() / wc.energy_efficiency < 1.2 and sampled.min() / wc.energy_efficiency < 1.2
+    # Table I's convention stays available, and is 1/dt times the physical EE
+    np.testing.assert_allclose(
+        table1_placement_efficiency(s, sol.q, sol.v, sol.a, worst_points(s, sol.q)), at_worst / s.dt, rtol=1e-12
+    )
+
+
+def test_placement_efficiency_does_not_depend_on_the_slot_length():
+    """The same straight flight in 0.5 s and 2 s slots: the physical EE at each placement agrees to a few %."""
+    from ueejam.robust import placement_efficiency, sample_placements
+
+    fine, coarse = (
+        Scenario(T=40.0, dt=dt, jammers=((0.0, 0.0), (200.0, 800.0)), jammer_radius=100.0) for dt in (0.5, 2)
+    )
+    P = sample_placements(fine, 200, seed=1)
+    ee = {
+        s.dt: placement_efficiency(s, *(getattr(ueejam.straight_line(s), x) for x in "qva"), P) for s in (fine, coarse)
+    }
+    np.testing.assert_allclose(ee[0.5], ee[2.0], rtol=0.05)  # Table I's convention would differ 4x
 
 
 def test_cli_solve_reads_jammer_radius_from_the_scenario_file(tmp_path):
@@ -324,14 +381,16 @@ placement = st.tuples(st.floats(-800.0, 800.0), st.floats(-300.0, 1300.0))
 )
 def test_placement_efficiency_is_evaluate_at_each_placement_for_every_channel(channel, placements):
     """The docstring's promise, under every channel: entry k is evaluate() with the jammers at placement k."""
-    from ueejam.robust import placement_efficiency
+    from ueejam.robust import placement_efficiency, table1_placement_efficiency
 
     s = Scenario(T=40.0, dt=2.0, jammers=((0.0, 0.0), (500.0, 500.0), (300.0, 800.0)), channel=channel)
     t = ueejam.straight_line(s)
     P = np.array(placements, dtype=float)
+    placed = [ueejam.evaluate(s.replace(jammers=p), t.q, t.v, t.a) for p in P]
     ee = placement_efficiency(s, t.q, t.v, t.a, P)
-    expected = [ueejam.evaluate(s.replace(jammers=p), t.q, t.v, t.a).table1_energy_efficiency for p in P]
-    np.testing.assert_allclose(ee, expected, rtol=1e-12)
+    np.testing.assert_allclose(ee, [m.energy_efficiency for m in placed], rtol=1e-12)
+    ee1 = table1_placement_efficiency(s, t.q, t.v, t.a, P)
+    np.testing.assert_allclose(ee1, [m.table1_energy_efficiency for m in placed], rtol=1e-12)
 
 
 # ----------------------------------------------------------------------------- disks under a LoS/NLoS channel
@@ -492,13 +551,10 @@ def test_robust_los_design_solves_and_no_sampled_placement_is_below_its_worst_ca
 
     s, robust, paper = urban_designs
     assert robust.options.robust and robust.metrics.max_residual < 1e-6
-    worst = {
-        k: ueejam.evaluate_worst_case(s, x.q, x.v, x.a).table1_energy_efficiency
-        for k, x in (("r", robust), ("p", paper))
-    }
+    worst = {k: x.worst_case_metrics.energy_efficiency for k, x in (("r", robust), ("p", paper))}  # physical
     assert worst["r"] > worst["p"]  # designed for the worst case, it does better there
     fine = [it.true_objective for it in robust.history if it.dt == s.dt]
     assert all(b >= a * (1 - 1e-9) for a, b in zip(fine, fine[1:]))  # the climb in the worst-case EE
     ee = placement_efficiency(s, robust.q, robust.v, robust.a, sample_placements(s, 2000, seed=0))
     assert np.all(ee >= worst["r"])  # the Monte Carlo check: no placement below the design's own worst case
-    assert worst["r"] < robust.metrics.table1_energy_efficiency  # the listed positions are one placement
+    assert worst["r"] < robust.metrics.energy_efficiency  # the listed positions are one placement

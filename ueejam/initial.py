@@ -311,7 +311,11 @@ class Circle:
 
     @property
     def ee_bit_per_j(self) -> float:
-        """Energy efficiency of the circular flight: mean rate over power (bit/J)."""
+        """Physical energy efficiency of the circular flight: mean rate over power (bit/J, not kbit/J).
+
+        Bits delivered per joule over whole turns, dt sum R / E with Delta_K = 0, so it does
+        not depend on the slot length: ``Metrics.energy_efficiency`` times 1e3.
+        """
         return self.rate_bps / self.power_w
 
 
@@ -721,7 +725,10 @@ def _fitting_speed(s: Scenario, point, U: float) -> float:
 
 
 def _straight_hover_ee(s: Scenario, speed: float, point: np.ndarray) -> float:
-    """EE (Table I's kbit/J) of the reference :func:`hover_path` via ``point`` at ``speed``, before tracking."""
+    """Physical EE (kbit/J, Delta_K left out) of the reference :func:`hover_path` via ``point`` at ``speed``.
+
+    Before tracking: dt sum R / (dt sum P), in which dt cancels.
+    """
     brake = 0.9 * s.a_max
     start, end = np.array(s.start), np.array(s.end)
     D1, D2 = float(np.linalg.norm(point - start)), float(np.linalg.norm(end - point))
@@ -733,7 +740,7 @@ def _straight_hover_ee(s: Scenario, speed: float, point: np.ndarray) -> float:
     q = np.where((t <= t1)[:, None], start + x1[:, None] * u1, end - x2[:, None] * u2)
     v = np.gradient(np.vstack([start, q]), s.dt, axis=0)[1:]
     rate = model.rate(s, q)
-    return float(np.sum(rate)) / 1e3 / (s.dt * float(np.sum(aircraft.of(s).power(s, v, np.zeros_like(v)))))
+    return float(np.sum(rate)) / 1e3 / float(np.sum(aircraft.of(s).power(s, v, np.zeros_like(v))))
 
 
 def best_straight(scenario: Scenario) -> Trajectory:
@@ -770,7 +777,7 @@ def best_straight(scenario: Scenario) -> Trajectory:
         candidates.append(hover_path(s, foot, V, label=f"straight at {V:.3g} m/s"))
     if not candidates:
         raise ValueError("no straight flight from start to end exists for this scenario")
-    ee = [model.evaluate(s, c.q, c.v, c.a).table1_energy_efficiency for c in candidates]
+    ee = [model.evaluate(s, c.q, c.v, c.a).energy_efficiency for c in candidates]
     return candidates[int(np.argmax(ee))]
 
 

@@ -5,7 +5,8 @@ the point of its disk nearest the UAV in every slot, a lower bound for any place
 Here the jammers stay put somewhere in their disks: :func:`sample_placements` draws
 placements uniformly in the disks and :func:`placement_efficiency` evaluates one
 trajectory under all of them at once (vectorised; the energy does not depend on the
-jammers, so only the rates are recomputed).
+jammers, so only the rates are recomputed). Its EE is physical (dt sum_n R[n] / E, as
+``Metrics.energy_efficiency``); :func:`table1_placement_efficiency` is Table I's convention.
 """
 
 from __future__ import annotations
@@ -34,10 +35,38 @@ def sample_placements(scenario: Scenario, n: int, seed: int | np.random.Generato
 def placement_efficiency(
     scenario: Scenario, q: np.ndarray, v: np.ndarray, a: np.ndarray, placements: np.ndarray
 ) -> np.ndarray:
-    """The EE (Table I's kbit/J) of the trajectory (q, v, a) with the jammers at each placement, shape (n,).
+    """The physical EE (kbit/J) of the trajectory (q, v, a) with the jammers at each placement, shape (n,).
 
-    ``placements`` has shape (n, M, 2), e.g. from :func:`sample_placements`; entry k is
-    ``ueejam.evaluate(scenario.replace(jammers=placements[k]), q, v, a).table1_energy_efficiency``.
+    dt sum_n R[n] / E, independent of the slot length, as
+    :attr:`ueejam.Metrics.energy_efficiency` and ``Solution.worst_case_metrics.energy_efficiency``,
+    which bounds every entry from below. Table I's convention (sum_n R[n] / E, 1/dt times this)
+    is :func:`table1_placement_efficiency`.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    q, v, a : array_like, shape (N, 2)
+        The trajectory, as for :func:`ueejam.evaluate`.
+    placements : array_like, shape (n, M, 2)
+        The jammers' positions (m), e.g. from :func:`sample_placements`.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        Entry k is ``ueejam.evaluate(scenario.replace(jammers=placements[k]), q, v, a).energy_efficiency``.
+    """
+    return scenario.dt * table1_placement_efficiency(scenario, q, v, a, placements)
+
+
+def table1_placement_efficiency(
+    scenario: Scenario, q: np.ndarray, v: np.ndarray, a: np.ndarray, placements: np.ndarray
+) -> np.ndarray:
+    """The EE in Table I's convention (sum_n R[n] / E, kbit/J) at each placement, shape (n,).
+
+    1/dt times :func:`placement_efficiency`; entry k is
+    ``ueejam.evaluate(scenario.replace(jammers=placements[k]), q, v, a).table1_energy_efficiency``,
+    to compare with ``table1_energy_efficiency`` of :func:`ueejam.evaluate_worst_case`.
+    Arguments as for :func:`placement_efficiency`.
     """
     s = scenario
     placements = np.asarray(placements, dtype=float)

@@ -25,13 +25,13 @@ test = {
                 {
                     "code": (
                         ">>> import numpy as np\n"
-                        ">>> from ueejam.robust import placement_efficiency\n"
+                        ">>> from ueejam.robust import table1_placement_efficiency\n"
                         ">>> _t = np.linspace(0, 2 * np.pi, 73)[:-1]\n"
                         ">>> _ring = mc_radius * np.column_stack([np.cos(_t), np.sin(_t)])\n"
                         ">>> _idx = np.stack(np.meshgrid(*([np.arange(72)] * base.M), indexing='ij'),"
                         " axis=-1).reshape(-1, base.M)\n"
                         ">>> _P = base.jammer_array[None] + _ring[_idx]\n"
-                        ">>> _min = float(placement_efficiency(s_mc, robust_mc.q, robust_mc.v, robust_mc.a,"
+                        ">>> _min = float(table1_placement_efficiency(s_mc, robust_mc.q, robust_mc.v, robust_mc.a,"
                         " _P).min())\n"
                         ">>> bool(abs(answer_rb_static - _min) <= 1e-4)\n"
                         "True"
@@ -41,20 +41,20 @@ test = {
                     "failure_message": (
                         "answer_rb_static is not the least EE of robust_mc over every placement of the jammers"
                         " on the edges of their disks at 72 angles each (0, 5, ..., 355 degrees from the"
-                        " listed positions), evaluated with placement_efficiency(s_mc, robust_mc.q,"
+                        " listed positions), evaluated with table1_placement_efficiency(s_mc, robust_mc.q,"
                         " robust_mc.v, robust_mc.a, placements)"
                     ),
                 },
                 {
                     "code": (
                         ">>> import numpy as np\n"
-                        ">>> from ueejam.robust import placement_efficiency\n"
+                        ">>> from ueejam.robust import table1_placement_efficiency\n"
                         ">>> _t = np.linspace(0, 2 * np.pi, 73)[:-1]\n"
                         ">>> _ring = mc_radius * np.column_stack([np.cos(_t), np.sin(_t)])\n"
                         ">>> _idx = np.stack(np.meshgrid(*([np.arange(72)] * base.M), indexing='ij'),"
                         " axis=-1).reshape(-1, base.M)\n"
                         ">>> _P = base.jammer_array[None] + _ring[_idx]\n"
-                        ">>> _min = float(placement_efficiency(s_mc, robust_mc.q, robust_mc.v, robust_mc.a,"
+                        ">>> _min = float(table1_placement_efficiency(s_mc, robust_mc.q, robust_mc.v, robust_mc.a,"
                         " _P).min())\n"
                         ">>> bool(abs(answer_rb_static - _min) <= 1e-7)\n"
                         "True"
