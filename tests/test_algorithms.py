@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 
@@ -257,3 +259,130 @@ def test_the_benchmarks_straightforward_runs_build_every_problem_again_and_solve
     ours = ueejam.solve(small, "max-ee", options=AS_PRINTED)
     assert len(builds) == plain.solves == ours.solves > len(ours.history)  # one build per convex solve
     np.testing.assert_allclose(plain.q, ours.q, atol=1e-6)
+
+
+# ----------------------------------------------------------------- start="auto" survives a failing start
+def failing_sca(monkeypatch, fails: dict[str, Exception]):
+    """Make SCA from each start labelled in ``fails`` raise its exception (on any stage)."""
+    real = ueejam.algorithms._sca
+
+    def sca(design, kind, start, options, callback=None, builder=ueejam.subproblem.compiled):
+        if start.label in fails:
+            raise fails[start.label]
+        return real(design, kind, start, options, callback, builder)
+
+    monkeypatch.setattr(ueejam.algorithms, "_sca", sca)
+
+
+INFEASIBLE = ueejam.SolverError(
+    "Clarabel ended the ee subproblem with status 'infeasible', not 'optimal'", "infeasible"
+)
+NO_GUARANTEE = ueejam.SolveOptions(guarantee=False)
+
+
+def auto_without(monkeypatch, small, dropped: str) -> ueejam.Solution:
+    """start="auto" on ``small`` as if ``dropped`` were not one of its starts (no result cache)."""
+    with monkeypatch.context() as m:
+        m.setitem(ueejam.options.AUTO_STARTS, "ee", tuple(n for n in ueejam.options.AUTO_STARTS["ee"] if n != dropped))
+        return ueejam.algorithms.solve_with(small, "max-ee", NO_GUARANTEE)
+
+
+def test_auto_drops_a_start_whose_sca_fails_with_one_warning(small, monkeypatch):
+    best = ueejam.algorithms.solve_with(small, "max-ee", NO_GUARANTEE)
+    assert best.start == "over-source"  # the start that wins here: make it fail
+    failing_sca(monkeypatch, {"over-source": INFEASIBLE})
+    with pytest.warns(UserWarning) as record:
+        sol = ueejam.algorithms.solve_with(small, "max-ee", NO_GUARANTEE)
+    messages = [str(w.message) for w in record if issubclass(w.category, UserWarning)]
+    assert len(messages) == 1  # one warning for the one start, naming it and the solver's status
+    assert messages[0] == (
+        "the start 'over-source' is dropped, its SCA failed with status 'infeasible': "
+        "Clarabel ended the ee subproblem with status 'infeasible', not 'optimal'"
+    )
+    monkeypatch.undo()
+    # the result is the one "auto" gives without that start: a surviving start's, ranked and refined
+    expected = auto_without(monkeypatch, small, "over-source")
+    assert sol.start == expected.start != "over-source"
+    np.testing.assert_array_equal(sol.q, expected.q)
+    assert sol.metrics.table1_energy_efficiency == expected.metrics.table1_energy_efficiency
+    assert sol.metrics.max_residual < 1e-6 and sol.converged
+
+
+def test_auto_drops_a_start_that_a_custom_builder_fails(small, monkeypatch):
+    """A builder (``solve_with(..., builder=)``) that fails on the straight start's first expansion point."""
+    first = ueejam.algorithms.plan_stages(small, "ee", NO_GUARANTEE) or small
+    bad_q = ueejam.options.NAMED_STARTS["straight"](first).q
+
+    def builder(scenario, point, objective, bound_height):
+        if point.q.shape == bad_q.shape and np.allclose(point.q, bad_q):
+            raise ueejam.SolverError(
+                "the ee subproblem ended with status 'numerical_error' (injected)", "numerical_error"
+            )
+        return ueejam.subproblem.compiled(scenario, point, objective, bound_height)
+
+    with pytest.warns(UserWarning, match=r"^the start 'straight' is dropped, its SCA failed with status "):
+        sol = ueejam.algorithms.solve_with(small, "max-ee", NO_GUARANTEE, builder=builder)
+    expected = auto_without(monkeypatch, small, "straight")
+    assert sol.start == expected.start != "straight"
+    np.testing.assert_array_equal(sol.q, expected.q)
+    assert all(not label.startswith("straight") for label, _ in sol.candidates)
+
+
+def test_auto_drops_an_infeasible_start_and_fails_only_when_every_start_does(small, monkeypatch):
+    starts = ueejam.algorithms._build_starts(ueejam.algorithms._plan(small, "max-ee", NO_GUARANTEE, None, None))[0]
+    labels = [s.traj.label for s in starts]
+    assert len(labels) >= 2
+    # a ValueError (an infeasible start) drops that start too
+    failing_sca(monkeypatch, {labels[0]: ValueError("v must be nonzero in every slot")})
+    with pytest.warns(UserWarning, match=rf"^the start '{labels[0]}' is dropped, .* ValueError: v must be nonzero"):
+        sol = ueejam.algorithms.solve_with(small, "max-ee", NO_GUARANTEE)
+    assert sol.start in labels[1:]
+    monkeypatch.undo()
+    failing_sca(monkeypatch, dict.fromkeys(labels, INFEASIBLE))
+    every = "; ".join(f"'{label}' with status 'infeasible': {INFEASIBLE}" for label in labels)
+    with (
+        pytest.warns(UserWarning) as record,
+        pytest.raises(ueejam.SolverError, match=f"^{re.escape(f'every start failed: {every}')}$") as err,
+    ):
+        ueejam.algorithms.solve_with(small, "max-ee", NO_GUARANTEE)
+    assert err.value.status == "infeasible"  # the status they share
+    assert sorted(str(w.message).split("'")[1] for w in record) == sorted(labels)  # one warning per start
+
+
+def test_one_named_start_that_fails_still_raises_and_two_drop_one(small, monkeypatch):
+    import warnings
+
+    failing_sca(monkeypatch, {"straight": INFEASIBLE})
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no warning: the start's own error
+        with pytest.raises(
+            ueejam.SolverError, match=r"^Clarabel ended the ee subproblem with status 'infeasible'"
+        ) as err:
+            ueejam.algorithms.solve_with(small, "max-ee", NO_GUARANTEE.replace(start="straight"))
+    assert err.value.status == "infeasible"
+    with pytest.warns(UserWarning, match=r"^the start 'straight' is dropped"):
+        sol = ueejam.algorithms.solve_with(small, "max-ee", NO_GUARANTEE.replace(start=("straight", "over-source")))
+    assert sol.start == "over-source" and [label for label, _ in sol.candidates] == ["over-source"]
+
+
+def test_auto_refines_the_next_start_when_the_best_fails_on_the_fine_slots(small, monkeypatch):
+    """Coarse-to-fine: the best coarse run's fine stage fails, so the next start is continued and refined."""
+    real, refined = ueejam.algorithms._refine, []
+
+    def refine(p, run):
+        refined.append(run)
+        if len(refined) == 1:
+            raise INFEASIBLE
+        return real(p, run)
+
+    monkeypatch.setattr(ueejam.algorithms, "_refine", refine)
+    with pytest.warns(
+        UserWarning, match=r"^the start 'over-source' is dropped, its SCA failed with status 'infeasible'"
+    ):
+        sol = ueejam.algorithms.solve_with(small, "max-ee", NO_GUARANTEE)
+    assert sol.options.strategy == "coarse-to-fine" and len(refined) == 2
+    monkeypatch.undo()
+    expected = auto_without(monkeypatch, small, "over-source")
+    assert sol.start == expected.start != "over-source"
+    np.testing.assert_array_equal(sol.q, expected.q)
+    assert [it.dt for it in sol.history] == [it.dt for it in expected.history]  # the coarse run, then the fine one

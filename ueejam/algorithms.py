@@ -28,7 +28,8 @@ from __future__ import annotations
 import dataclasses
 import functools
 import time
-from collections.abc import Callable, Sequence
+import warnings
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -379,7 +380,9 @@ def solve(
         For an unknown algorithm or option, a bad option value, a start that does not
         exist for this scenario, or benchmarks that do not fit; before anything is solved.
     SolverError
-        If a convex solve does not end "optimal".
+        If a convex solve does not end "optimal". With several starts ("auto", or a tuple),
+        a start whose SCA fails is dropped with a UserWarning naming it and its failure, and
+        SolverError is raised only when every start fails, naming each one's failure.
 
     Notes
     -----
@@ -512,8 +515,9 @@ def _build_starts(p: _Problem) -> tuple[list[_Start], bool]:
 
     "auto" builds each start of :data:`~ueejam.options.AUTO_STARTS` that exists, to be
     ranked (:func:`_rank`); a start that does not exist is skipped with its reason, kept
-    for the error when none does. Given starts must exist: each named one is built,
-    each trajectory checked.
+    for the error when none does (one whose SCA fails later is dropped with a warning by
+    :func:`_run_starts`). Given starts must exist: each named one is built, each
+    trajectory checked.
     """
     first = p.coarse or p.design
     if p.options.start != "auto":
@@ -549,40 +553,110 @@ def _start_of(scenario: Scenario, first: Scenario, spec) -> _Start:
 
 def _run_starts(p: _Problem, starts: Sequence[_Start], best_coarse_only: bool) -> list[tuple[str, _Run]]:
     """SCA from every start: a given trajectory on the scenario's slots (and itself as a candidate), a
-    named one through the planned stages."""
-    runs, named = [], [s for s in starts if not s.given]
+    named one through the planned stages.
+
+    With several starts (and always with "auto"), a start whose SCA raises (SolverError, or a
+    ValueError from an infeasible start) is dropped with one UserWarning that names it and the
+    failure, and the others go on; a SolverError naming every start's failure is raised only when
+    all of them fail. A single start's failure is raised as it is.
+    """
+    runs: list[tuple[str, _Run]] = []
+    attempt = _Attempt(tolerant=best_coarse_only or len(starts) > 1)
+    named = [s for s in starts if not s.given]
     for s in starts:
         if s.given:
-            runs.append((s.traj.label, _Run(s.traj, (), True, _objective_of(p.design, p.kind, s.traj))))
-            runs.append((s.traj.label, p.sca(p.design, s.traj)))
+            sca = attempt(s.traj.label, lambda s=s: p.sca(p.design, s.traj))
+            if sca is not None:
+                runs.append((s.traj.label, _Run(s.traj, (), True, _objective_of(p.design, p.kind, s.traj))))
+                runs.append((s.traj.label, sca))
     first = p.coarse or p.design
-    firsts = [_rank(p, first, named)] if best_coarse_only else [(s.traj.label, p.sca(first, s.traj)) for s in named]
-    return runs + [(label, _refine(p, run) if p.coarse is not None else run) for label, run in firsts]
+    if best_coarse_only:
+        for label, run in _rank(p, first, named, attempt):  # the best start that survives both stages
+            if (done := attempt(label, lambda run=run: _refine(p, run) if p.coarse is not None else run)) is not None:
+                runs.append((label, done))
+                break
+    else:
+        firsts = [(s.traj.label, attempt(s.traj.label, lambda s=s: p.sca(first, s.traj))) for s in named]
+        for label, run in firsts:
+            if run is not None and p.coarse is not None:
+                run = attempt(label, lambda run=run: _refine(p, run))
+            if run is not None:
+                runs.append((label, run))
+    if not runs:
+        raise attempt.all_failed()
+    return runs
 
 
-def _rank(p: _Problem, stage: Scenario, starts: Sequence[_Start]) -> tuple[str, _Run]:
-    """The run of "auto" on the first stage: the starts ranked, and the best one's SCA run to the end.
+@dataclass(frozen=True)
+class _Attempt:
+    """Runs one stage of a start; when ``tolerant``, a failure drops the start with one UserWarning.
+
+    ``failures`` maps each dropped start's label to its failure, ``statuses`` to the solver's
+    status (None for a ValueError).
+    """
+
+    tolerant: bool
+    failures: dict[str, str] = field(default_factory=dict)
+    statuses: dict[str, str | None] = field(default_factory=dict)
+
+    def __call__(self, label: str, run: Callable[[], _Run]) -> _Run | None:
+        if not self.tolerant:
+            return run()
+        try:
+            return run()
+        except (SolverError, ValueError) as exc:
+            status = exc.status if isinstance(exc, SolverError) else None
+            why = f"status {status!r}: {exc}" if isinstance(exc, SolverError) else f"ValueError: {exc}"
+            self.failures[label], self.statuses[label] = why, status
+            warnings.warn(f"the start {label!r} is dropped, its SCA failed with {why}", UserWarning, stacklevel=2)
+            return None
+
+    def all_failed(self) -> SolverError:
+        """The error when no start is left: every start's failure, and their status if they share one."""
+        statuses = set(self.statuses.values())
+        return SolverError(
+            "every start failed: " + "; ".join(f"{label!r} with {why}" for label, why in self.failures.items()),
+            statuses.pop() if len(statuses) == 1 else None,
+        )
+
+
+def _rank(p: _Problem, stage: Scenario, starts: Sequence[_Start], attempt: _Attempt) -> Iterator[tuple[str, _Run]]:
+    """The runs of "auto" on the first stage: the starts ranked, best first, each one's SCA run to the end.
 
     Each start runs :data:`~ueejam.options.AUTO_RANK_ITERATIONS` SCA iterations (none: it
     is ranked by its own objective); the best then continues where it stopped, so its
-    run is the one SCA run from that start would have been.
+    run is the one SCA run from that start would have been. A start that fails (in its
+    ranking iterations or after them) is dropped by ``attempt``; the next one is continued
+    only when the caller asks for it (the one before failed, here or in the next stage).
     """
     k = min(AUTO_RANK_ITERATIONS[p.kind], p.options.max_outer)
-    heats = [
-        (
+    heats = []
+    for s in starts:
+        heat = attempt(
             s.traj.label,
-            p.sca(stage, s.traj, max_outer=k) if k else _Run(s.traj, (), False, _objective_of(stage, p.kind, s.traj)),
+            lambda s=s: (
+                p.sca(stage, s.traj, max_outer=k)
+                if k
+                else _Run(s.traj, (), False, _objective_of(stage, p.kind, s.traj))
+            ),
         )
-        for s in starts
-    ]
-    label, heat = max(heats, key=lambda lr: lr[1].value)
+        if heat is not None:
+            heats.append((s.traj.label, heat))
+    for label, heat in sorted(heats, key=lambda lr: lr[1].value, reverse=True):  # stable: ties keep their order
+        run = attempt(label, lambda heat=heat: _continue(p, stage, heat, k))
+        if run is not None:
+            yield label, run
+
+
+def _continue(p: _Problem, stage: Scenario, heat: _Run, k: int) -> _Run:
+    """The SCA run of ``heat`` (``k`` ranking iterations) continued to the end on ``stage``, one history."""
     left = p.options.max_outer - len(heat.history)
     if (heat.history and len(heat.history) < k) or heat.converged or left < 1:  # it stopped by mu (or may not go on)
-        return label, heat
+        return heat
     rest = p.sca(stage, heat.traj, max_outer=left)
     inner_ok = p.options.strategy != "algorithm1" or all(abs(it.F[-1]) <= p.options.eta for it in heat.history)
     history = heat.history + tuple(dataclasses.replace(it, index=it.index + len(heat.history)) for it in rest.history)
-    return label, dataclasses.replace(rest, history=history, converged=rest.converged and inner_ok)
+    return dataclasses.replace(rest, history=history, converged=rest.converged and inner_ok)
 
 
 def _refine(p: _Problem, coarse_run: _Run) -> _Run:

@@ -4,7 +4,7 @@ The book's prose quotes computed numbers with ``{glue:text}`name` `` roles; a no
 glues a whole dict of them in one call, so the names read as the prose uses them::
 
     from ueejam.paper.booktools import glue_all, show_table
-    glue_all({"ee": sol.metrics.table1_energy_efficiency, "solves": sol.solves}, prefix="a1_")
+    glue_all({"ee": sol.metrics.energy_efficiency, "solves": sol.solves}, prefix="a1_")
 
 A table or a computed sentence is displayed as :class:`Shown`: HTML for the web pages and
 Markdown for the PDF (myst-nb's LaTeX builder takes no ``text/html``; it would print the
