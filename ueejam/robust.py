@@ -38,7 +38,7 @@ def placement_efficiency(
     """The physical EE (kbit/J) of the trajectory (q, v, a) with the jammers at each placement, shape (n,).
 
     dt sum_n R[n] / E, independent of the slot length, as
-    :attr:`ueejam.Metrics.energy_efficiency` and ``Solution.worst_case_metrics.energy_efficiency``,
+    ``Metrics.energy_efficiency`` and ``Solution.worst_case_metrics.energy_efficiency``,
     which bounds every entry from below. Table I's convention (sum_n R[n] / E, 1/dt times this)
     is :func:`table1_placement_efficiency`.
 
