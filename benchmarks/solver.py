@@ -31,7 +31,7 @@ import cvxpy as cp
 
 from ueejam import model
 from ueejam.algorithms import ALGORITHMS, solve_with
-from ueejam.channel import CHANNELS, FREE_SPACE, environment
+from ueejam.channel import CHANNELS, FREE_SPACE
 from ueejam.classroom.explorer import LIVE_DT, Explorer
 from ueejam.initial import straight_line
 from ueejam.options import AS_PRINTED, SolveOptions
@@ -277,7 +277,7 @@ def run_bench_robust(case: int = 3, radius: float = 100.0, channel: str | None =
     and the robust design under ``channel`` (each scored under its own channel). ``dt``
     replaces the case's slot length (s).
     """
-    if channel is not None and environment(channel) is None:
+    if channel is not None and (channel not in CHANNELS or channel == FREE_SPACE):
         raise ValueError(
             f"channel must be a LoS/NLoS channel, one of "
             f"{', '.join(repr(c) for c in CHANNELS if c != FREE_SPACE)}; got {channel!r}"

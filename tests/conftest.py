@@ -150,3 +150,9 @@ def _notebooks_in_background(request):
 
         request.getfixturevalue("executed").prefetch(toc_notebooks())
         request.getfixturevalue("book_builds")
+
+
+@pytest.fixture(autouse=True)
+def _warn_again():
+    """Each test sees the typical-range warnings of its own scenarios (they warn once per process otherwise)."""
+    ueejam.fields.forget_warnings()

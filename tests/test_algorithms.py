@@ -96,9 +96,13 @@ def test_fixed_boundary_velocities_and_mass():
     np.testing.assert_allclose(sol.v[0], (25.0, 0.0), atol=1e-5)
     np.testing.assert_allclose(sol.v[-1], (25.0, 0.0), atol=1e-5)
     assert sol.metrics.delta_k_j == pytest.approx(0.0, abs=1e-3)
+    with pytest.raises(ValueError, match=r"mass = 10 kg with free v_start and v_end: the design can start fast"):
+        s.replace(v_start=None, v_end=None)  # refused when the scenario is made, before any solve
     with pytest.raises(ValueError, match=r"mass = 10 kg with free boundary velocities lets Delta_K cancel"):
-        ueejam.solve(s.replace(v_start=None, v_end=None), "max-ee")
-    free = ueejam.solve(s.replace(v_start=None, v_end=None, mass=0.5), "max-ee", guarantee=False)
+        ueejam.solve(s.replace(v_start=None, v_end=None, free_end_velocities=True), "max-ee")
+    free = ueejam.solve(
+        s.replace(v_start=None, v_end=None, mass=0.5, free_end_velocities=True), "max-ee", guarantee=False
+    )
     # free boundary speeds with a mass: the optimiser starts fast and ends slow (errata item 3)
     assert free.metrics.delta_k_j < -500.0
     assert np.linalg.norm(free.v[0]) > np.linalg.norm(free.v[-1]) + 20
@@ -225,7 +229,7 @@ def test_the_expansion_point_is_feasible_for_25_with_F_zero(small_two_jammers, m
     """The premise of the monotone climb: the current point is feasible for (25) and its bound ratio is its EE."""
     from ueejam.subproblem import ExpansionPoint, build
 
-    s = small_two_jammers.replace(mass=mass)
+    s = small_two_jammers.replace(mass=mass, free_end_velocities=mass > 0)
     t = ueejam.straight_line(s)
     sp = build(s, ExpansionPoint.at(s, t.q, t.v), "ee")
     _set_to_expansion_point(sp, t)

@@ -79,8 +79,8 @@ def test_describe_start_follows_the_options():
 
 
 def test_describe_start_rejects_an_unknown_objective():
-    with pytest.raises(ValueError, match="objective must be one of ee, throughput, got 'energy'"):
-        describe_start(SolveOptions(), "energy")
+    with pytest.raises(ValueError, match="objective must be one of ee, throughput, energy, got 'power'"):
+        describe_start(SolveOptions(), "power")
 
 
 def test_a_wide_table_gets_a_smaller_font_in_the_pdf_only():

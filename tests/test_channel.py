@@ -16,15 +16,20 @@ LOS_CHANNELS = [name for name in channel.CHANNELS if name != channel.FREE_SPACE]
 
 
 def test_channel_is_validated_with_the_allowed_values():
-    with pytest.raises(ValueError, match=r"channel must be one of 'free-space', 'al-hourani-suburban', .*got 'rural'"):
+    with pytest.raises(
+        ValueError, match=r"channel must be .* or one of 'free-space', 'al-hourani-suburban', .*got 'rural'"
+    ):
         ueejam.Scenario(channel="rural")
-    with pytest.raises(ValueError, match="channel must be one of"):
+    with pytest.raises(ValueError, match="channel must be .* or one of"):
         channel.los_probability("urban", 100.0, 100.0)
-    with pytest.raises(ValueError, match=r"channel must be one of .*got \['free-space'\]"):
+    with pytest.raises(ValueError, match=r"channel must be .* or one of .*got \['free-space'\]"):
         ueejam.Scenario(channel=["free-space"])
-    assert ueejam.Scenario().channel == "free-space"
+    with pytest.raises(ValueError, match=r"AlHourani.environment must be one of 'suburban', 'urban'.*got 'rural'"):
+        ueejam.AlHourani("rural")
+    assert ueejam.Scenario().channel == ueejam.FreeSpace() and ueejam.Scenario().channel.name == "free-space"
+    assert ueejam.Scenario(channel=ueejam.AlHourani("urban")) == ueejam.Scenario(channel="al-hourani-urban")
     s = ueejam.Scenario.from_dict({**ueejam.Scenario().to_dict(), "channel": "al-hourani-urban"})
-    assert s.channel == "al-hourani-urban" and s.without_jammers().channel == "al-hourani-urban"
+    assert s.channel.name == "al-hourani-urban" and s.without_jammers().channel == ueejam.AlHourani("urban")
 
 
 def test_a_los_channel_takes_jammers_in_disks_and_still_validates_the_radii():
@@ -49,7 +54,7 @@ def test_free_space_gains_are_the_papers_exactly(small):
     )
     rho = np.array([0.0, 1e4, 1e6])
     np.testing.assert_array_equal(channel.inverse_gain_of_rho("free-space", rho, 100.0), rho + 1e4)
-    assert np.all(bounds.curvature("free-space", 100.0, 1e8, rho, "below") == 0)
+    assert np.all(bounds.curvature(ueejam.FreeSpace(), 100.0, 1e8, rho, "below") == 0)
 
 
 @pytest.mark.parametrize("name", LOS_CHANNELS)
@@ -112,10 +117,10 @@ def test_curvature_is_not_raised_by_a_finer_grid(name, monkeypatch):
     rho_f = np.array([0.0, 50.0, 300.0, 800.0, 2000.0, 6000.0]) ** 2
     rho_max = bounds.flight_rho_max(s, src)
     for side in ("below", "above"):
-        c = bounds.curvature(name, s.H, rho_max, rho_f, side)
+        c = bounds.curvature(s.channel, s.H, rho_max, rho_f, side)
         monkeypatch.setattr(bounds, "GRID_POINTS", 10 * bounds.GRID_POINTS)
         monkeypatch.setattr(bounds, "CURVATURE_MARGIN", 1.0)
-        fine = bounds.curvature(name, s.H, rho_max, rho_f, side)
+        fine = bounds.curvature(s.channel, s.H, rho_max, rho_f, side)
         monkeypatch.undo()
         assert np.all(fine <= c * (1 + 1e-12))
 
@@ -176,7 +181,7 @@ def test_every_algorithm_works_climbs_and_keeps_the_guarantee(small, name):
         callback=lambda it, traj: climbs.append((it.index, it.true_objective)),
     )
     for b in (*bench.values(), sol):
-        assert b.metrics.max_residual < 1e-6 and b.scenario.channel == name
+        assert b.metrics.max_residual < 1e-6 and b.scenario.channel.name == name
     assert sol.metrics.table1_energy_efficiency >= max(b.metrics.table1_energy_efficiency for b in bench.values())
     runs = np.split(np.array([v for _, v in climbs]), [k for k, (i, _) in enumerate(climbs) if i == 1 and k])
     assert len(runs) >= 2

@@ -33,6 +33,7 @@ def _scenario(aircraft: str, channel: str, radius: float, kinematics: str, bound
         channel=channel,
         kinematics=kinematics,
         mass=mass,
+        free_end_velocities=mass > 0 and (v_start is None or v_end is None),
         v_start=v_start,
         v_end=v_end,
         jammers=((0.0, 0.0), (200.0, 300.0)),

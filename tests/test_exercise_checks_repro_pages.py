@@ -361,12 +361,11 @@ def test_rw_ex_hover():
 
 
 def test_rw_ex_range():
-    from ueejam import aircraft
 
     s = ueejam.paper_case(1, aircraft="rotary-wing", dt=2.0)
-    rotor = aircraft.of(s)
-    v_mr, v_me = rotor.max_range_speed(s), rotor.max_endurance_speed(s)
-    slope = float(rotor.level_power(s, v_mr)) / v_mr
-    wrong = float(rotor.level_power(s, v_me)) / v_me  # at the maximum-endurance speed
+    rotor = s.aircraft
+    v_mr, v_me = rotor.max_range_speed(), rotor.max_endurance_speed()
+    slope = float(rotor.level_power(v_mr)) / v_mr
+    wrong = float(rotor.level_power(v_me)) / v_me  # at the maximum-endurance speed
     page = {"s": s, "rotor": rotor}
     assert_right_and_wrong("rw-ex-range", page, {"answer_rw_slope": slope}, {"answer_rw_slope": wrong})

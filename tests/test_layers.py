@@ -1,9 +1,9 @@
 """The package's floors: each module imports only its own row of book/contributing.md's picture and the rows below.
 
 The picture is read from the contributor page, so it cannot drift from the code; the
-imports are read from the source with ``ast`` (imports inside functions included, those
-under ``if TYPE_CHECKING:`` left out, as they never run), so a lazy import cannot hide a
-circle either.
+imports are read from the source with ``ast`` (imports inside functions included, and those
+under ``if TYPE_CHECKING:``: a type-only import is a tie between the modules too), so a lazy
+import cannot hide a circle either.
 """
 
 from __future__ import annotations
@@ -40,20 +40,14 @@ def module_name(path: Path) -> str:
     return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
 
 
-def _type_checking(node: ast.AST) -> bool:
-    return isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test)
-
-
 def imports(path: Path) -> set[tuple[str, tuple[str, ...]]]:
-    """What ``path`` imports, as (module, names) with absolute module names; ``if TYPE_CHECKING:`` skipped."""
+    """What ``path`` imports, as (module, names) with absolute module names; ``if TYPE_CHECKING:`` included."""
     name = module_name(path)
     package = name if path.name == "__init__.py" else name.rsplit(".", 1)[0]
     found: set[tuple[str, tuple[str, ...]]] = set()
 
     def visit(node: ast.AST) -> None:
         for child in ast.iter_child_nodes(node):
-            if _type_checking(child):
-                continue
             if isinstance(child, ast.Import):
                 found.update((alias.name, ()) for alias in child.names)
             elif isinstance(child, ast.ImportFrom):

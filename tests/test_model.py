@@ -91,7 +91,7 @@ def test_summary_keys_are_the_metrics_names():
 
 
 def test_delta_k_uses_the_first_and_last_velocity():
-    s = ueejam.Scenario(T=2.0, dt=1.0, start=(-10.0, 0.0), end=(10.0, 0.0), mass=10.0)
+    s = ueejam.Scenario(T=2.0, dt=1.0, start=(-10.0, 0.0), end=(10.0, 0.0), mass=10.0, free_end_velocities=True)
     v = np.array([[4.0, 0.0], [16.0, 0.0]])
     assert model.delta_k(s, v) == pytest.approx(0.5 * 10 * (256 - 16))
 

@@ -349,12 +349,10 @@ def test_cli_solve_reads_jammer_radius_from_the_scenario_file(tmp_path):
     import sys
 
     res = subprocess.run([sys.executable, "-m", "ueejam", "scenario", "1"], capture_output=True, text=True)
-    assert res.returncode == 0 and "jammer_radius = 0.0" in res.stdout
+    assert res.returncode == 0 and "jammer_radius" not in res.stdout  # the jammers' default radius, 0, is not written
     scen = tmp_path / "short.toml"
     scen.write_text(
-        res.stdout.replace("T = 150.0", "T = 40.0")
-        .replace("dt = 0.5", "dt = 1.0")
-        .replace("jammer_radius = 0.0", "jammer_radius = 80.0")
+        res.stdout.replace("T = 150.0", "T = 40.0").replace("dt = 0.5", "dt = 1.0") + "jammer_radius = 80.0\n"
     )
     s = Scenario.from_file(scen)
     assert s.jammer_radius == 80.0

@@ -30,7 +30,7 @@ def zeng_power(s, V):
 
 def test_defaults_and_least_speed_per_aircraft():
     fixed, rotary = ueejam.Scenario(), ueejam.Scenario(aircraft="rotary-wing")
-    assert fixed.aircraft == "fixed-wing" and fixed.v_min == 3.0  # the paper's
+    assert fixed.aircraft.name == "fixed-wing" and fixed.v_min == 3.0  # the paper's
     assert rotary.v_min == 0.0  # hovering allowed
     assert ueejam.Scenario(aircraft="rotary-wing", v_min=2.0).v_min == 2.0
     assert ueejam.Scenario.from_dict(rotary.to_dict()) == rotary
@@ -42,8 +42,8 @@ def test_defaults_and_least_speed_per_aircraft():
         (dict(aircraft="helicopter"), r"aircraft must be one of 'fixed-wing', 'rotary-wing', got 'helicopter'"),
         (dict(v_min=0.0), r"v_min must be > 0 for a fixed-wing UAV"),
         (dict(aircraft="rotary-wing", v_min=-1.0), r"v_min must be >= 0, got -1"),
-        (dict(aircraft="rotary-wing", P0=0.0), r"P0 must be > 0, got 0"),
-        (dict(aircraft="rotary-wing", v0=-4.0), r"v0 must be > 0, got -4"),
+        (dict(aircraft="rotary-wing", P0=0.0), r"blade_profile_power \(P0\) must be > 0, got 0"),
+        (dict(aircraft="rotary-wing", v0=-4.0), r"hover_induced_velocity \(v0\) must be > 0, got -4"),
         (dict(aircraft="rotary-wing", rotor_area="big"), r"rotor_area must be a real number"),
     ],
 )
@@ -57,8 +57,8 @@ def test_bad_rotary_input_names_the_field(fields, message):
 
 def test_power_is_the_printed_formula_and_hover_power_is_p0_plus_pi(short):
     V = np.linspace(0.0, 60.0, 121)
-    np.testing.assert_allclose(ROTARY.level_power(short, V), zeng_power(short, V), rtol=1e-12)
-    assert ROTARY.level_power(short, 0.0) == pytest.approx(short.P0 + short.Pi, rel=1e-15)
+    np.testing.assert_allclose(short.aircraft.level_power(V), zeng_power(short, V), rtol=1e-12)
+    assert short.aircraft.level_power(0.0) == pytest.approx(short.P0 + short.Pi, rel=1e-15)
     v = np.column_stack([V, np.zeros_like(V)])
     np.testing.assert_allclose(model.propulsion_power(short, v, np.ones_like(v)), zeng_power(short, V), rtol=1e-12)
 
@@ -76,9 +76,9 @@ def test_default_parameters_follow_from_zeng_xu_zhangs_primitives():
 def test_max_endurance_and_max_range_speeds_minimise_power_and_energy_per_metre(short):
     V = np.linspace(0.01, short.v_max, 200001)
     P = zeng_power(short, V)
-    assert ROTARY.max_endurance_speed(short) == pytest.approx(V[np.argmin(P)], abs=1e-3)
-    assert ROTARY.max_range_speed(short) == pytest.approx(V[np.argmin(P / V)], abs=1e-3)
-    assert 0 < ROTARY.max_endurance_speed(short) < ROTARY.max_range_speed(short)
+    assert short.aircraft.max_endurance_speed() == pytest.approx(V[np.argmin(P)], abs=1e-3)
+    assert short.aircraft.max_range_speed() == pytest.approx(V[np.argmin(P / V)], abs=1e-3)
+    assert 0 < short.aircraft.max_endurance_speed() < short.aircraft.max_range_speed()
 
 
 def test_evaluate_accepts_hovering_for_rotary_wing_only(short):
@@ -210,8 +210,8 @@ def test_aircraft_hook_is_the_only_difference_in_the_subproblem(short):
     for s, slack in ((fixed, "tau"), (short, "y")):
         sp = subproblem.build(s, subproblem.ExpansionPoint.at(s, traj.q, traj.v))
         assert sp.variables[slack] is not None
-        assert ("(18)" in sp.constraints) == (s.aircraft == "fixed-wing")
-    assert aircraft.of(short).hovers and not aircraft.of(fixed).hovers
+        assert ("(18)" in sp.constraints) == (s.aircraft.name == "fixed-wing")
+    assert short.aircraft.hovers and not fixed.aircraft.hovers
 
 
 # ----------------------------------------------------------------- the explorer
@@ -221,10 +221,10 @@ def test_explorer_offers_the_aircraft():
     from ueejam.classroom.explorer import Explorer
 
     ex = Explorer(T=60.0, dt=2.0, aircraft="rotary-wing", algorithms=["max-ee-no-jamming"])
-    assert ex.scenario().aircraft == "rotary-wing" and ex.scenario().v_min == 0.0
+    assert ex.scenario().aircraft.name == "rotary-wing" and ex.scenario().v_min == 0.0
     assert ex.update(), ex.error
     first = ex.results["max-ee-no-jamming"]
-    assert first.scenario.aircraft == "rotary-wing" and first.metrics.max_residual <= 1e-6
+    assert first.scenario.aircraft.name == "rotary-wing" and first.metrics.max_residual <= 1e-6
     ex.set(aircraft="fixed-wing")  # back to the base's aircraft and its v_min
     assert ex.scenario() == ueejam.Scenario(T=60.0, dt=2.0)
     assert ex.update(), ex.error

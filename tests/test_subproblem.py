@@ -100,4 +100,4 @@ def test_lambda_must_be_given_for_the_ee_subproblem(small):
     with pytest.raises(ValueError, match=r"lam must be a finite number >= 0"):
         sp.solve(None)
     with pytest.raises(ValueError, match=r"objective must be one of"):
-        build(small, ExpansionPoint.at(small, t.q, t.v), "energy")
+        build(small, ExpansionPoint.at(small, t.q, t.v), "power")

@@ -36,8 +36,9 @@ from typing import Any
 import numpy as np
 
 from . import model
-from .initial import Trajectory, check_feasible, track
+from .initial import Trajectory, check_feasible, respect_constraints, track
 from .model import Metrics
+from .objectives import LeastEnergy, MaxEE, MaxThroughput, Objective, objective_from
 from .options import AUTO_RANK_ITERATIONS, AUTO_STARTS, NAMED_STARTS, SolveOptions, solve_options
 from .scenario import Scenario
 from .subproblem import SOLVE_COUNTER, ExpansionPoint, SolverError, compiled
@@ -49,7 +50,12 @@ ALGORITHMS = ("max-ee", *BENCHMARKS)
 #: Table I's order, benchmarks first (Max EE's guarantee uses them when they are solved first).
 TABLE_ORDER = (*BENCHMARKS, "max-ee")
 #: Each algorithm's name in tables, legends and widgets.
-LABELS = {"max-ee": "Max EE", "max-throughput": "Max Throughput", "max-ee-no-jamming": "Max EE without jamming"}
+LABELS = {
+    "max-ee": "Max EE",
+    "max-throughput": "Max Throughput",
+    "max-ee-no-jamming": "Max EE without jamming",
+    "least-energy": "Least energy",
+}
 
 
 def design_scenario(scenario: Scenario, algorithm: str, options: SolveOptions | None = None) -> Scenario:
@@ -59,7 +65,7 @@ def design_scenario(scenario: Scenario, algorithm: str, options: SolveOptions | 
     jammers' radii are dropped: the design trusts the listed positions (the paper's
     design); otherwise a radius > 0 designs for the worst case.
     """
-    if algorithm == "max-ee-no-jamming":
+    if objective_from(algorithm).name == "max-ee-no-jamming":
         return scenario.without_jammers()
     robust = (options if options is not None else SolveOptions()).robust
     return scenario if robust else scenario.replace(jammer_radius=0.0)
@@ -124,6 +130,7 @@ class Solution:
         The scenario solved (for "max-ee-no-jamming", the one with the jammers; the
         design used ``scenario.without_jammers()``).
     algorithm : str
+        The objective's name: "max-ee", "max-throughput", "max-ee-no-jamming" or "least-energy".
     q, v, a : ndarray, shape (N, 2)
         The trajectory (m, m/s, m/s^2).
     metrics : Metrics
@@ -151,6 +158,8 @@ class Solution:
         True when this call loaded the solution from the result cache instead of solving
         (``wall_time`` and the solve counts are then those of the run that computed it);
         see :mod:`ueejam.cache` for when results are cached.
+    objective : MaxEE, MaxThroughput or LeastEnergy
+        The objective solved for (:mod:`ueejam.objectives`); ``algorithm`` is its name.
     worst_case_metrics : Metrics
         The metrics with every jammer at the point of its disk nearest the UAV
         (:func:`ueejam.evaluate_worst_case`): what a robust design (``jammer_radius`` > 0)
@@ -172,6 +181,7 @@ class Solution:
     total_solves: int = 0
     total_solver_time: float = 0.0
     from_cache: bool = False
+    objective: Objective | None = None
 
     @functools.cached_property
     def worst_case_metrics(self) -> Metrics:
@@ -217,7 +227,7 @@ class _Problem:
     scenario: Scenario  # as given, with its jammers
     algorithm: str
     design: Scenario  # the scenario the algorithm designs for (design_scenario)
-    kind: str  # "ee" or "throughput"
+    objective: Objective
     coarse: Scenario | None  # the coarse stage of "coarse-to-fine", or None: the fine stage only
     options: SolveOptions  # as they apply to this problem (effective_options)
     callback: Callable[[Iteration, Trajectory], None] | None
@@ -225,27 +235,33 @@ class _Problem:
 
     def sca(self, stage: Scenario, start: Trajectory, max_outer: int | None = None) -> _Run:
         options = self.options if max_outer is None else self.options.replace(max_outer=max_outer)
-        return _sca(stage, self.kind, start, options, self.callback, self.builder)
+        return _sca(stage, self.objective, start, options, self.callback, self.builder)
+
+    @property
+    def kind(self) -> str:
+        """The objective's kind: "ee", "throughput" or "energy"."""
+        return self.objective.kind
 
 
-def _objective_of(design: Scenario, kind: str, traj: Trajectory) -> float:
+def _objective_of(design: Scenario, objective: Objective, traj: Trajectory) -> float:
+    """The objective's rank of ``traj`` (larger is better): Table I's EE, the throughput, or -E."""
     m = model.evaluate_worst_case(design, traj.q, traj.v, traj.a)  # model.evaluate when every radius is 0
-    return m.table1_energy_efficiency if kind == "ee" else m.table1_throughput_kbit
+    return objective.rank(m)
 
 
-def _kind(algorithm: str) -> str:
-    return "throughput" if algorithm == "max-throughput" else "ee"
+def _kind(algorithm) -> str:
+    return objective_from(algorithm).kind
 
 
 def _sca(
     design: Scenario,
-    kind: str,
+    objective: Objective,
     start: Trajectory,
     options: SolveOptions,
     callback: Callable[[Iteration, Trajectory], None] | None = None,
     builder: Builder = compiled,
 ) -> _Run:
-    """SCA from a feasible ``start`` on ``design`` ("ee" objective or "throughput").
+    """SCA from a feasible ``start`` on ``design`` for ``objective`` (Max EE, Max Throughput, least energy).
 
     Each outer iteration builds (25) at the current point, where every bound is tight,
     so the objective of (24) there is the true EE. With "algorithm1" it runs Dinkelbach's
@@ -254,32 +270,43 @@ def _sca(
     the current point is feasible for (25) with F = 0, so each solution has F >= 0: its
     bound ratio, and so its true EE, is at least the current EE. (With
     ``bound_height=False`` the jammer bound is not tight at the current point, and this
-    argument, and with it the monotone climb, is lost.) The loop stops when the
-    objective changes by at most ``mu`` (relative), or after ``max_outer`` iterations;
-    ``converged`` is True only for the first, with every inner loop ended by ``eta``.
+    argument, and with it the monotone climb, is lost.) Max Throughput and the least
+    energy solve once per iteration (no Dinkelbach); a least-energy run from a start that
+    delivers less than its floor first takes Max-Throughput steps until it delivers it.
+    The loop stops when the objective changes by at most ``mu`` (relative), or after
+    ``max_outer`` iterations; ``converged`` is True only for the first, with every inner
+    loop ended by ``eta``.
+
+    Raises
+    ------
+    ValueError
+        For a least-energy run whose Max-Throughput steps settle below the floor.
     """
     traj = start
-    current = _objective_of(design, kind, traj)
+    current = _objective_of(design, objective, traj)
     history: list[Iteration] = []
     converged, inner_ok = False, True
     for k in range(1, options.max_outer + 1):
         t0 = time.perf_counter()
-        sp = builder(design, ExpansionPoint.at(design, traj.q, traj.v), kind, options.bound_height)
-        if kind == "ee":
+        step = _step_objective(design, objective, traj)
+        sp = builder(design, ExpansionPoint.at(design, traj.q, traj.v), step, options.bound_height)
+        if step.kind == "ee":
             # lambda^k = sum R~^l / E~ at the expansion point (Algorithm 1, step 3)
             sol, lams, Fs, solver_time, ended = _dinkelbach(sp, current, options)
             inner_ok = inner_ok and ended
-            objective = sol.numerator / sol.denominator
+            bound = sol.numerator / sol.denominator
         else:
             sol = sp.solve(**options.clarabel)
-            lams, Fs, solver_time, objective = [], [], sol.solve_time, sol.numerator
+            lams, Fs, solver_time = [], [], sol.solve_time
+            bound = sol.numerator if step.kind == "throughput" else -sol.denominator
+        old = _objective_of(design, step, traj)
         traj = Trajectory(sol.q, sol.v, sol.a)
-        new = _objective_of(design, kind, traj)
+        new = _objective_of(design, objective, traj)
         history.append(
             Iteration(
                 index=k,
                 dt=design.dt,
-                objective=objective,
+                objective=bound,
                 true_objective=new,
                 lam=tuple(lams),
                 F=tuple(Fs),
@@ -289,12 +316,33 @@ def _sca(
         )
         if callback is not None:
             callback(history[-1], traj)
+        if step is not objective:  # a Max-Throughput step of a least-energy run
+            reached = _objective_of(design, step, traj)
+            if _step_objective(design, objective, traj) is not objective and abs(reached - old) <= options.mu * old:
+                m = model.evaluate_worst_case(design, traj.q, traj.v, traj.a)
+                raise ValueError(
+                    f"LeastEnergy(min_kbit={objective.min_kbit:g}): from this start, SCA on the throughput settles "
+                    f"at {m.throughput_kbit:.6g} kbit, below the floor"
+                )
+            current = new
+            continue
         done = abs(new - current) <= options.mu * abs(current)  # step 9: relative change below mu
         current = new
         if done:
             converged = inner_ok
             break
     return _Run(traj, tuple(history), converged, current)
+
+
+_THROUGHPUT = MaxThroughput()
+
+
+def _step_objective(design: Scenario, objective: Objective, traj: Trajectory) -> Objective:
+    """The objective of the next SCA step: ``objective``, or Max Throughput for a least-energy run below its floor."""
+    if isinstance(objective, LeastEnergy):
+        if not objective.delivers(model.evaluate_worst_case(design, traj.q, traj.v, traj.a)):
+            return _THROUGHPUT
+    return objective
 
 
 def _dinkelbach(sp, lam: float, options: SolveOptions):
@@ -429,17 +477,16 @@ def solve_with(
 
 def _check(scenario: Scenario, algorithm: str, options: SolveOptions, benchmarks: Sequence[Solution] | None) -> None:
     """Refuse what cannot be solved, before anything is (the options checked themselves when made)."""
-    if algorithm not in ALGORITHMS:
-        raise ValueError(f"unknown algorithm {algorithm!r}; choose one of {', '.join(ALGORITHMS)}")
+    objective = objective_from(algorithm)  # ValueError naming the algorithms and objectives
     design = design_scenario(scenario, algorithm, options)
-    if _kind(algorithm) == "ee" and (least := model.energy_lower_bound(design)) <= 0:
+    if objective.needs_energy and (least := model.energy_lower_bound(design)) <= 0:
         raise ValueError(
             f"mass = {scenario.mass:g} kg with free boundary velocities lets Delta_K cancel the propulsion "
             f"energy (E_UAV has the lower bound {least:.3g} J <= 0), so the EE may be unbounded: "
             "fix v_start and v_end, or lower the mass"
         )
     if benchmarks is not None:
-        if not (algorithm == "max-ee" and options.guarantee):
+        if not (objective.name == "max-ee" and options.guarantee):
             raise ValueError('benchmarks are only used by the guarantee of "max-ee" (guarantee=True)')
         mine = sorted(b.algorithm for b in benchmarks) == sorted(BENCHMARKS)
         if not mine or any(b.scenario != scenario for b in benchmarks):
@@ -472,7 +519,7 @@ def effective_options(scenario: Scenario, algorithm: str, options: SolveOptions)
     they are ``Solution.options``.
     """
     changes: dict[str, Any] = {}
-    if algorithm != "max-ee":
+    if objective_from(algorithm).name != "max-ee":
         changes["guarantee"] = False
     if not np.any(design_scenario(scenario, algorithm, options).jammer_radii > 0):
         changes["robust"] = False  # no disk to be robust against: the paper's design
@@ -497,13 +544,14 @@ def benchmark_options(options: SolveOptions) -> SolveOptions:
 
 def _plan(scenario: Scenario, algorithm: str, options: SolveOptions, callback, builder: Builder) -> _Problem:
     """The problem of one solve, with its stages planned (:func:`plan_stages`)."""
-    design, kind = design_scenario(scenario, algorithm, options), _kind(algorithm)
+    objective = objective_from(algorithm)
+    design = design_scenario(scenario, algorithm, options)
     return _Problem(
         scenario,
-        algorithm,
+        objective.name,
         design,
-        kind,
-        plan_stages(design, kind, options),
+        objective,
+        plan_stages(design, objective.kind, options),
         effective_options(scenario, algorithm, options),
         callback,
         builder,
@@ -539,7 +587,8 @@ def _named_start(first: Scenario, name: str) -> _Start:
 
     The label becomes ``Solution.start``, so a solution's start is accepted back as ``start=``.
     """
-    return _Start(dataclasses.replace(NAMED_STARTS[name](first), label=name), given=False)
+    traj = respect_constraints(first, dataclasses.replace(NAMED_STARTS[name](first), label=name))
+    return _Start(traj, given=False)
 
 
 def _start_of(scenario: Scenario, first: Scenario, spec) -> _Start:
@@ -567,7 +616,7 @@ def _run_starts(p: _Problem, starts: Sequence[_Start], best_coarse_only: bool) -
         if s.given:
             sca = attempt(s.traj.label, lambda s=s: p.sca(p.design, s.traj))
             if sca is not None:
-                runs.append((s.traj.label, _Run(s.traj, (), True, _objective_of(p.design, p.kind, s.traj))))
+                runs.append((s.traj.label, _Run(s.traj, (), True, _objective_of(p.design, p.objective, s.traj))))
                 runs.append((s.traj.label, sca))
     first = p.coarse or p.design
     if best_coarse_only:
@@ -637,7 +686,7 @@ def _rank(p: _Problem, stage: Scenario, starts: Sequence[_Start], attempt: _Atte
             lambda s=s: (
                 p.sca(stage, s.traj, max_outer=k)
                 if k
-                else _Run(s.traj, (), False, _objective_of(stage, p.kind, s.traj))
+                else _Run(s.traj, (), False, _objective_of(stage, p.objective, s.traj))
             ),
         )
         if heat is not None:
@@ -676,7 +725,7 @@ def _apply_guarantee(
     if benchmarks is None:
         options = benchmark_options(p.options)
         benchmarks = [solve_with(p.scenario, alg, options, builder=p.builder) for alg in BENCHMARKS]
-    bench_ee = [_objective_of(p.design, "ee", b.trajectory) for b in benchmarks]  # the worst case, with radii
+    bench_ee = [_objective_of(p.design, MaxEE(), b.trajectory) for b in benchmarks]  # the worst case, with radii
     best = benchmarks[int(np.argmax(bench_ee))]
     if max(bench_ee) <= max(run.value for _, run in runs):
         return []
@@ -690,6 +739,7 @@ def _best(p: _Problem, runs: list[tuple[str, _Run]], wall_time: float, solves: i
     return Solution(
         scenario=p.scenario,
         algorithm=p.algorithm,
+        objective=p.objective,
         q=t.q,
         v=t.v,
         a=t.a,

@@ -39,8 +39,8 @@ from the node where the links are NLoS: tens of times the free-space K = 2, at e
 expansion point, while the bounds on psi adapt to each expansion point.
 
 Extensions that combine (the end of the module). The subproblem takes its (13) and (23)
-from two objects chosen once from the scenario: the channel's terms
-(:func:`channel_terms`: :class:`FreeSpaceTerms` or :class:`LosNlosTerms`) and the jammer
+from two parts of the scenario: its channel (:mod:`ueejam.channel`, whose terms are
+:class:`FreeSpaceTerms` or :class:`LosNlosTerms`) and its jammers' position
 uncertainty (:func:`uncertainty_set`: :class:`KnownPositions` or :class:`Disks`), which
 gives the squared horizontal distance rho_m(q) to each jammer's worst point and an affine
 lower bound of it. The channel's upper bound of psi at rho_m(q_f) on that lower bound is
@@ -52,16 +52,13 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import TYPE_CHECKING
+from typing import Any
 
 import cvxpy as cp
 import numpy as np
 
-from .channel import elevation_deg, environment, inverse_gain_of_rho, psi_slope
 from .dpp import ParameterSet
-
-if TYPE_CHECKING:  # pragma: no cover
-    from .scenario import Scenario
+from .parts import Setting
 
 LOG2E = float(np.log2(np.e))
 
@@ -170,7 +167,7 @@ def worst_case_distance_sq_lower_bound(q, q_f: np.ndarray, q_m: np.ndarray, H: f
 
 # ================================================================== LoS/NLoS surrogates of (13) and (23)
 # ------------------------------------------------------------------ the flight area
-def flight_rho_max(scenario: Scenario, point) -> float:
+def flight_rho_max(scenario: Setting, point) -> float:
     """The largest squared horizontal distance from a ground point to any position the UAV can reach (m^2).
 
     A flight from start to end covers at most T (v_max + a_max dt / 2) metres (eqs. (1),
@@ -185,34 +182,35 @@ def flight_rho_max(scenario: Scenario, point) -> float:
 
 
 @lru_cache(maxsize=64)
-def _grid(channel: str, H: float, rho_max: float) -> tuple[np.ndarray, np.ndarray]:
+def _grid(channel: Any, H: float, rho_max: float) -> tuple[np.ndarray, np.ndarray]:
     """(rho, D(rho)) on a grid uniform in the elevation angle, from above the node to rho_max."""
-    theta_min = float(elevation_deg(rho_max, H))
+    theta_min = float(np.degrees(np.arctan2(H, np.sqrt(rho_max))))
     theta = np.linspace(theta_min, 90.0, int(GRID_POINTS * (90 - theta_min) / 90) + 2)
     rho = (H / np.tan(np.radians(theta))) ** 2
     rho[-1] = 0.0  # theta = 90 degrees: right above the node
     near = H**2 * np.logspace(-12, -5, 36)  # and close to it, where D has its cusp
     rho = np.unique(np.minimum(np.concatenate([rho, near]), rho_max))
-    return rho, inverse_gain_of_rho(channel, rho, H)
+    return rho, channel.inverse_gain(rho, H)
 
 
-def curvature(channel: str, H: float, rho_max: float, rho_f: np.ndarray, side: str) -> np.ndarray:
+def curvature(channel: Any, H: float, rho_max: float, rho_f: np.ndarray, side: str) -> np.ndarray:
     """The least c (1/m^2) per expansion point for the bounds of the module docstring.
 
     ``side="below"`` (the source, (13)): psi(x) >= psi_f + psi'_f (x - x_f) - c/2 (x - x_f)^2;
     ``side="above"`` (a jammer, (23)): psi(x) <= psi_f + psi'_f (x - x_f) + c/2 (x - x_f)^2,
     for every x = D(rho), rho in [0, rho_max]. It is the supremum over the grid of
     +-2 (tangent - psi) / (x - x_f)^2 (0 if the tangent alone is a bound), times
-    :data:`CURVATURE_MARGIN`. Free space: 0.
+    :data:`CURVATURE_MARGIN`. ``channel`` is a channel part (:mod:`ueejam.channel`); for one
+    whose psi is affine (free space), 0.
     """
     rho_f = np.asarray(rho_f, dtype=float)
-    if environment(channel) is None:
+    if channel.psi_is_affine:
         return np.zeros_like(rho_f)
     if side not in ("below", "above"):
         raise ValueError(f"side must be 'below' or 'above', got {side!r}")
     rho_g, x_g = _grid(channel, H, max(float(rho_max), float(np.max(rho_f, initial=0.0))))
-    x_f = inverse_gain_of_rho(channel, rho_f, H)[:, None]
-    slope = psi_slope(channel, rho_f, H)[:, None]
+    x_f = channel.inverse_gain(rho_f, H)[:, None]
+    slope = channel.psi_slope(rho_f, H)[:, None]
     dx = x_g[None, :] - x_f
     gap = rho_f[:, None] + slope * dx - rho_g[None, :]  # tangent - psi at every grid point
     sign = 1.0 if side == "below" else -1.0
@@ -274,7 +272,7 @@ class PsiBound:
         return np.where(self.pinned, np.where(gap >= 0, self.x_f, -np.inf), x)
 
 
-def psi_bound(scenario: Scenario, point, rho_f: np.ndarray, side: str) -> PsiBound:
+def psi_bound(scenario: Setting, point, rho_f: np.ndarray, side: str) -> PsiBound:
     """The surrogate of the module docstring for the ground ``point`` at squared horizontal distances rho_f."""
     s = scenario
     rho_f = np.asarray(rho_f, dtype=float)
@@ -282,29 +280,29 @@ def psi_bound(scenario: Scenario, point, rho_f: np.ndarray, side: str) -> PsiBou
     return PsiBound(
         side=side,
         rho_f=rho_f,
-        x_f=inverse_gain_of_rho(s.channel, rho_f, s.H),
-        slope=psi_slope(s.channel, rho_f, s.H),
+        x_f=s.channel.inverse_gain(rho_f, s.H),
+        slope=s.channel.psi_slope(rho_f, s.H),
         c=c,
-        x_0=float(inverse_gain_of_rho(s.channel, 0.0, s.H)),
+        x_0=float(s.channel.inverse_gain(0.0, s.H)),
     )
 
 
 # ------------------------------------------------------------------ the bounds, in the subproblem
-def source_coefficients(scenario: Scenario, q_f: np.ndarray, ell: float) -> tuple[np.ndarray, ...]:
+def source_coefficients(scenario: Setting, q_f: np.ndarray, ell: float) -> tuple[np.ndarray, ...]:
     """The numbers of :func:`source_constraint` at q_f (m): rho_f, alpha, kappa over ell^2, and D(0) / D_f."""
     src = np.array(scenario.source)
     b = psi_bound(scenario, src, np.sum((q_f - src) ** 2, axis=1), "below")
     return b.rho_f / ell**2, b.slope * b.x_f / ell**2, 0.5 * b.c * b.x_f**2 / ell**2, b.x_0 / b.x_f
 
 
-def source_rows(scenario: Scenario, q, l, ell: float, rho_f, alpha, kappa, least) -> list:
+def source_rows(scenario: Setting, q, l, ell: float, rho_f, alpha, kappa, least) -> list:
     """(13) for a LoS/NLoS channel from its coefficients (numbers or cvxpy Parameters, :func:`source_coefficients`)."""
     src = np.array(scenario.source)
     lhs = cp.sum(cp.square(q - src[None, :] / ell), axis=1) + cp.multiply(kappa, cp.square(l - 1))
     return [lhs <= rho_f + cp.multiply(alpha, l - 1), l >= least]  # and x >= D(0)
 
 
-def source_constraint(scenario: Scenario, q_f: np.ndarray, q, l, ell: float) -> list:
+def source_constraint(scenario: Setting, q_f: np.ndarray, q, l, ell: float) -> list:
     """(13) for a LoS/NLoS channel, on the subproblem's scaled variables (q in ell, L = L_f l).
 
     rho_s(q) <= psi(x) with x = P_s beta0 L = D_f l, by the lower bound of psi:
@@ -313,7 +311,7 @@ def source_constraint(scenario: Scenario, q_f: np.ndarray, q, l, ell: float) -> 
     return source_rows(scenario, q, l, ell, *source_coefficients(scenario, q_f, ell))
 
 
-def jammer_coefficients(scenario: Scenario, rho_f: np.ndarray, ell: float) -> tuple[np.ndarray, ...]:
+def jammer_coefficients(scenario: Setting, rho_f: np.ndarray, ell: float) -> tuple[np.ndarray, ...]:
     """The numbers of :func:`jammer_constraint` at the worst points' distances rho_f (m^2, (N, M)).
 
     rho_f, alpha and kappa over ell^2, and 1 where a jammer's bound is pinned (else 0).
@@ -335,7 +333,7 @@ def jammer_rows(delta, rho_l, rho_f, alpha, kappa, pinned) -> list:
     ]
 
 
-def jammer_constraint(scenario: Scenario, q_f: np.ndarray, q, delta, ell: float, rho_f=None, rho_l=None) -> list:
+def jammer_constraint(scenario: Setting, q_f: np.ndarray, q, delta, ell: float, rho_f=None, rho_l=None) -> list:
     """(23) for a LoS/NLoS channel, on the scaled variables (q in ell, d_m = d_f delta).
 
     psi(d_m) <= rho_m(q) by the upper bound of psi at rho_f and a lower bound rho^l_m of rho_m:
@@ -434,7 +432,7 @@ class Disks:
         return worst_case_distance_sq_lower_bound(q, q_f, q_m, 0.0, self.radii / unit)
 
 
-def uncertainty_set(scenario: Scenario) -> KnownPositions | Disks:
+def uncertainty_set(scenario: Setting) -> KnownPositions | Disks:
     """The jammer uncertainty of ``scenario``: :class:`Disks` if a radius is > 0, else :class:`KnownPositions`."""
     radii = scenario.jammer_radii
     return Disks(radii) if np.any(radii > 0) else KnownPositions()
@@ -449,7 +447,7 @@ class FreeSpaceTerms:
 
     bound_height: bool = True
 
-    def source(self, scenario: Scenario, par: ParameterSet, q, l, ell: float) -> list:
+    def source(self, scenario: Setting, par: ParameterSet, q, l, ell: float) -> list:
         """(13) ||q[n] - q_s||^2 + H^2 <= P_s beta0 L_f[n] l[n], on the scaled variables (q in ell, L = L_f l).
 
         The coefficient ell^2 / (P_s beta0 L_f[n]) is a parameter (``par``).
@@ -459,7 +457,7 @@ class FreeSpaceTerms:
         dist_s = cp.sum(cp.square(q - np.array(s.source)[None, :] / ell), axis=1) + (s.H / ell) ** 2
         return [cp.multiply(dist_s, coef) <= l]  # (13)
 
-    def jammer(self, scenario: Scenario, par: ParameterSet, rho_l, delta, ell: float) -> list:
+    def jammer(self, scenario: Setting, par: ParameterSet, rho_l, delta, ell: float) -> list:
         """(23) d_f delta <= rho^l_m(q) + H^2, all over ell^2 (d_m = d_f delta, rho^l_m in ell^2)."""
         h_sq = (scenario.H / ell) ** 2 if self.bound_height else 0.0
         d_f = par.add(lambda s, p: p.d / ell**2, (scenario.N, scenario.M), nonneg=True, name="d_f")
@@ -470,7 +468,7 @@ class FreeSpaceTerms:
 class LosNlosTerms:
     """A LoS/NLoS channel (:mod:`ueejam.channel`): the psi surrogates of the module docstring."""
 
-    def source(self, scenario: Scenario, par: ParameterSet, q, l, ell: float) -> list:
+    def source(self, scenario: Setting, par: ParameterSet, q, l, ell: float) -> list:
         """(13) by :func:`source_constraint`, its coefficients parameters (``par``)."""
         N = scenario.N
         coef = par.add(
@@ -478,24 +476,12 @@ class LosNlosTerms:
         )
         return source_rows(scenario, q, l, ell, *coef)
 
-    def jammer(self, scenario: Scenario, par: ParameterSet, rho_l, delta, ell: float) -> list:
+    def jammer(self, scenario: Setting, par: ParameterSet, rho_l, delta, ell: float) -> list:
         """(23) by :func:`jammer_constraint` at the worst points of the scenario's uncertainty set."""
         shape = (scenario.N, scenario.M)
 
-        def coefficients(s: Scenario, p) -> tuple[np.ndarray, ...]:
+        def coefficients(s: Setting, p) -> tuple[np.ndarray, ...]:
             return jammer_coefficients(s, uncertainty_set(s).rho(p.q, s.jammer_array), ell)
 
         coef = par.add(coefficients, shape, shape, shape, shape, nonneg=(False, False, True, True), name="(23)")
         return jammer_rows(delta, rho_l, *coef)
-
-
-def channel_terms(scenario: Scenario, bound_height: bool = True) -> FreeSpaceTerms | LosNlosTerms:
-    """The bound terms of ``scenario.channel``; ``bound_height=False`` (printed (22)) is for free space only."""
-    if environment(scenario.channel) is None:
-        return FreeSpaceTerms(bound_height)
-    if not bound_height:
-        raise ValueError(
-            f"bound_height=False (the printed eq. (22)) is for the free-space channel only, "
-            f"not channel={scenario.channel!r}"
-        )
-    return LosNlosTerms()

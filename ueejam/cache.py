@@ -42,7 +42,6 @@ from typing import Any
 import joblib
 
 from .algorithms import (
-    ALGORITHMS,
     BENCHMARKS,
     Iteration,
     Solution,
@@ -54,6 +53,7 @@ from .algorithms import (
 )
 from .algorithms import solve as _solve
 from .initial import Trajectory
+from .objectives import BY_NAME, objective_from
 from .options import SolveOptions, solve_options
 from .scenario import Scenario
 
@@ -184,8 +184,12 @@ def private_directory(path: str | Path) -> Path:
     return path
 
 
-def _compute(design: dict, algorithm: str, options: SolveOptions, code: str, cache_dir: str) -> Solution:
-    """The cached function: solve the design scenario (``code`` only keys the entry)."""
+def _compute(design: dict, algorithm: Any, options: SolveOptions, code: str, cache_dir: str) -> Solution:
+    """The cached function: solve the design scenario (``code`` only keys the entry).
+
+    ``algorithm`` is an algorithm's name or an objective (:mod:`ueejam.objectives`, its
+    parameters, e.g. a floor, in the key).
+    """
     scenario = Scenario.from_dict(design)
     benchmarks = None
     if algorithm == "max-ee" and options.guarantee:
@@ -244,11 +248,11 @@ class ResultCache:
             return self._solve(*key, **where)
 
     @staticmethod
-    def _key(scenario: Scenario, algorithm: str, options: SolveOptions) -> tuple:
-        if algorithm not in ALGORITHMS:
-            raise ValueError(f"unknown algorithm {algorithm!r}; choose one of {', '.join(ALGORITHMS)}")
-        design = design_scenario(scenario, algorithm, options)
-        return design.to_dict(), algorithm, effective_options(scenario, algorithm, options), code_version()
+    def _key(scenario: Scenario, algorithm: Any, options: SolveOptions) -> tuple:
+        objective = objective_from(algorithm)  # ValueError naming the algorithms and objectives
+        key = objective.name if objective.name in BY_NAME else objective  # a name for the paper's three
+        design = design_scenario(scenario, objective, options)
+        return design.to_dict(), key, effective_options(scenario, objective, options), code_version()
 
     def is_cached(
         self, scenario: Scenario, algorithm: str = "max-ee", *, options: SolveOptions | None = None, **option_values

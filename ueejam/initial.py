@@ -32,7 +32,7 @@ import cvxpy as cp
 import numpy as np
 from scipy.optimize import brentq, minimize, minimize_scalar
 
-from . import aircraft, model
+from . import model
 from .dpp import CompiledCache
 from .scenario import Scenario
 from .subproblem import (
@@ -70,6 +70,41 @@ def check_feasible(scenario: Scenario, traj: Trajectory, what: str) -> Trajector
     if res[worst] > FEASIBILITY_TOL:
         raise ValueError(f"{what} is not feasible: constraint {worst} is violated by {res[worst]:.2e} (relative)")
     return traj
+
+
+#: How many times :func:`respect_constraints` widens a repair (doubling each constraint's margin) before it gives up.
+REPAIR_ATTEMPTS = 4
+
+
+def respect_constraints(scenario: Scenario, traj: Trajectory) -> Trajectory:
+    """``traj`` made to satisfy the scenario's extra constraints (:mod:`ueejam.constraints`) as a start.
+
+    Each constraint that ``traj`` comes too near (or violates) gives reference positions out
+    of it (its ``repair``); :func:`track` makes them a feasible trajectory, the margin doubled
+    until the tracked one satisfies every constraint. Unchanged without extra constraints.
+
+    Raises
+    ------
+    ValueError
+        If no repair within :data:`REPAIR_ATTEMPTS` satisfies them (naming the start).
+    """
+    if not scenario.constraints:
+        return traj
+    q = traj.q
+    for attempt in range(REPAIR_ATTEMPTS):
+        scale = 2.0**attempt
+        refs = [c.repair(scenario, q, scale) for c in scenario.constraints]
+        if all(r is None for r in refs) and attempt == 0:
+            return traj
+        ref = q
+        for r in refs:  # each constraint pushes the positions it needs moved
+            if r is not None:
+                ref = r
+        fixed = track(scenario, ref, label=traj.label)
+        if max(c.residual(scenario, fixed.q) for c in scenario.constraints) <= FEASIBILITY_TOL:
+            return fixed
+        q = fixed.q
+    raise ValueError(f"the start {traj.label or 'trajectory'} cannot be moved out of the scenario's extra constraints")
 
 
 def straight_line(scenario: Scenario) -> Trajectory:
@@ -322,23 +357,19 @@ class Circle:
 def circle_power(scenario: Scenario, radius, speed):
     """Propulsion power of level flight at speed V on a circle of radius r (W).
 
-    Eq. (9) with the centripetal acceleration ||a|| = V^2 / r, as in Zeng & Zhang (IEEE
-    TWC 2017, Sec. IV): P(r, V) = c1 V^3 + c2 / V (1 + V^4 / (g^2 r^2)). Arrays broadcast.
+    The aircraft's own (``turn_power``): for the fixed-wing UAV eq. (9) with the centripetal
+    acceleration ||a|| = V^2 / r, as in Zeng & Zhang (IEEE TWC 2017, Sec. IV),
+    P(r, V) = c1 V^3 + c2 / V (1 + V^4 / (g^2 r^2)). Arrays broadcast.
     """
-    s, r, V = scenario, np.asarray(radius, dtype=float), np.asarray(speed, dtype=float)
-    return s.c1 * V**3 + s.c2 / V * (1 + V**4 / (s.g**2 * r**2))
+    return scenario.aircraft.turn_power(speed, radius)
 
 
 def circle_speed(scenario: Scenario, radius):
     """The speed of least :func:`circle_power` on radius r, with v_min <= V <= v_max and V^2 / r <= a_max.
 
-    P = (c1 + c2 / (g^2 r^2)) V^3 + c2 / V is convex in V > 0 with its minimum at
-    V^4 = c2 / (3 (c1 + c2 / (g^2 r^2))), so the best allowed speed is that one clipped
-    to [v_min, min(v_max, sqrt(a_max r))]. Requires r >= v_min^2 / a_max.
+    The aircraft's own (``turn_speed``); requires r >= v_min^2 / a_max.
     """
-    s, r = scenario, np.asarray(radius, dtype=float)
-    free = (s.c2 / (3 * (s.c1 + s.c2 / (s.g**2 * r**2)))) ** 0.25
-    return np.clip(free, s.v_min, np.minimum(s.v_max, np.sqrt(s.a_max * r)))
+    return scenario.aircraft.turn_speed(radius)
 
 
 def circle_rate(scenario: Scenario, center, radius, n_angles: int = 360):
@@ -515,7 +546,7 @@ def loiter(
     a_t = s.a_max / 2 if ramp_accel is None else ramp_accel
     u_lo, u_hi = 1.1 * s.v_min, 0.9 * s.v_max
     w_hi = min(u_hi, math.sqrt(s.a_max * r))  # fastest loiter speed within the turn limit
-    u_pref = min(max((s.c2 / s.c1) ** 0.25, u_lo), u_hi) if objective == "ee" else u_hi
+    u_pref = min(max(s.aircraft.max_range_speed(), u_lo), u_hi) if objective == "ee" else u_hi
     th_in, th_out = _tangent_angle(c, r, start, False, sign), _tangent_angle(c, r, end, True, sign)
     p_in = c + r * np.array([math.cos(th_in), math.sin(th_in)])
     p_out = c + r * np.array([math.cos(th_out), math.sin(th_out)])
@@ -667,10 +698,10 @@ def hover_path(scenario: Scenario, point, speed: float, label: str = "hover", br
         ``speed`` take longer than T.
     """
     s = scenario
-    if not aircraft.of(s).hovers or s.v_min > 0:
+    if not s.aircraft.hovers or s.v_min > 0:
         raise ValueError(
             f"the {label} start hovers: it needs aircraft='rotary-wing' with v_min = 0, "
-            f"got aircraft={s.aircraft!r}, v_min={s.v_min:g}"
+            f"got aircraft={s.aircraft.name!r}, v_min={s.v_min:g}"
         )
     if not 0 < speed <= s.v_max:
         raise ValueError(f"speed must be in (0, v_max] = (0, {s.v_max:g}] m/s, got {speed:g}")
@@ -700,7 +731,7 @@ def hover_source(scenario: Scenario) -> Trajectory:
     the legs at that speed do not fit in T, they are flown faster (the slowest speed that fits).
     """
     s = scenario
-    U = aircraft.of(s).max_range_speed(s) if aircraft.of(s).hovers else 1.0
+    U = s.aircraft.max_range_speed() if s.aircraft.hovers else 1.0
     return hover_path(s, s.source, _fitting_speed(s, s.source, U), label="hover over the source")
 
 
@@ -740,7 +771,7 @@ def _straight_hover_ee(s: Scenario, speed: float, point: np.ndarray) -> float:
     q = np.where((t <= t1)[:, None], start + x1[:, None] * u1, end - x2[:, None] * u2)
     v = np.gradient(np.vstack([start, q]), s.dt, axis=0)[1:]
     rate = model.rate(s, q)
-    return float(np.sum(rate)) / 1e3 / float(np.sum(aircraft.of(s).power(s, v, np.zeros_like(v))))
+    return float(np.sum(rate)) / 1e3 / float(np.sum(s.aircraft.power(v, np.zeros_like(v))))
 
 
 def best_straight(scenario: Scenario) -> Trajectory:
@@ -766,7 +797,7 @@ def best_straight(scenario: Scenario) -> Trajectory:
     brake = 0.9 * s.a_max
     fits = lambda V: _leg_time(w * D, V, brake) + _leg_time((1 - w) * D, V, brake) <= s.T  # noqa: E731
     grid = [V for V in np.linspace(max(D / s.T, 1e-3), s.v_max, 60) if fits(V)]
-    if grid and aircraft.of(s).hovers and s.v_min == 0:
+    if grid and s.aircraft.hovers and s.v_min == 0:
         score = [_straight_hover_ee(s, V, foot) for V in grid]
         j = int(np.argmax(score))
         lo, hi = grid[max(j - 1, 0)], grid[min(j + 1, len(grid) - 1)]

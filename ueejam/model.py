@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import aircraft, bounds, channel
+from . import bounds
 from .scenario import Scenario
 
 
@@ -32,7 +32,7 @@ def inverse_gain(scenario: Scenario, q: np.ndarray, points: np.ndarray) -> np.nd
     points = np.asarray(points, dtype=float)
     points = points.reshape(-1, 2) if points.ndim < 2 else points
     rho = np.sum((q[:, None, :] - points[..., None, :, :]) ** 2, axis=-1)
-    return channel.inverse_gain_of_rho(scenario.channel, rho, scenario.H)
+    return scenario.channel.inverse_gain(rho, scenario.H)
 
 
 def channel_gain(scenario: Scenario, q: np.ndarray, points: np.ndarray) -> np.ndarray:
@@ -70,7 +70,7 @@ def jammer_distance_sq(scenario: Scenario, q: np.ndarray, worst_case: bool = Fal
     """
     jammers = bounds.uncertainty_set(scenario) if worst_case else bounds.KnownPositions()
     rho = jammers.rho(q, scenario.jammer_array)
-    return channel.inverse_gain_of_rho(scenario.channel, rho, scenario.H)
+    return scenario.channel.inverse_gain(rho, scenario.H)
 
 
 def jamming_plus_noise(scenario: Scenario, d: np.ndarray) -> np.ndarray:
@@ -116,9 +116,9 @@ def placement_rates(scenario: Scenario, q: np.ndarray, placements: np.ndarray) -
 
 
 def propulsion_power(scenario: Scenario, v: np.ndarray, a: np.ndarray) -> np.ndarray:
-    """Propulsion power per slot in W: fixed-wing c1||v||^3 + c2/||v|| (1 + ||a||^2/g^2) (eq. 9), or the
-    rotary-wing P(||v||) of :mod:`ueejam.aircraft` (``scenario.aircraft``)."""
-    return aircraft.of(scenario).power(scenario, v, a)
+    """Propulsion power per slot in W, the scenario's aircraft's: fixed-wing c1||v||^3 + c2/||v|| (1 + ||a||^2/g^2)
+    (eq. 9), or the rotary-wing P(||v||) of :mod:`ueejam.aircraft`."""
+    return scenario.aircraft.power(v, a)
 
 
 def delta_k(scenario: Scenario, v: np.ndarray) -> float:
@@ -148,7 +148,7 @@ def energy_lower_bound(scenario: Scenario) -> float:
     (:ref:`erratum-delta-k`).
     """
     s = scenario
-    V = aircraft.of(s).max_endurance_speed(s)
+    V = s.aircraft.max_endurance_speed()
     p_min = float(propulsion_power(s, np.array([[V, 0.0]]), np.zeros((1, 2)))[0])  # level flight at V
     v1_sq = float(np.dot(s.v_start, s.v_start)) if s.v_start is not None else s.v_max**2
     vN_sq = float(np.dot(s.v_end, s.v_end)) if s.v_end is not None else s.v_min**2
@@ -163,7 +163,7 @@ def length_scale(scenario: Scenario) -> float:
 
 
 def residuals(scenario: Scenario, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> dict[str, float]:
-    """Relative violation of each constraint of eqs. (1)-(7), and of fixed boundary velocities.
+    """Relative violation of each constraint of eqs. (1)-(7), of fixed boundary velocities and of extra constraints.
 
     Equalities report max ||lhs - rhs|| and inequalities the largest excess, each divided
     by its natural scale (:func:`length_scale` for positions, v_max for velocities,
@@ -186,6 +186,8 @@ def residuals(scenario: Scenario, q: np.ndarray, v: np.ndarray, a: np.ndarray) -
         out["v_start"] = float(np.linalg.norm(v[0] - np.array(s.v_start))) / s.v_max
     if s.v_end is not None:
         out["v_end"] = float(np.linalg.norm(v[-1] - np.array(s.v_end))) / s.v_max
+    for extra in s.constraints:  # each extra constraint's own relative violation
+        out[extra.label] = extra.residual(s, q)
     return out
 
 
@@ -302,7 +304,7 @@ def _evaluate(scenario: Scenario, q: np.ndarray, v: np.ndarray, a: np.ndarray, w
         if not np.all(np.isfinite(x)):
             raise ValueError(f"{name} must be finite")
     speed = np.linalg.norm(v, axis=1)
-    if np.any(speed <= 0) and not aircraft.of(scenario).hovers:
+    if np.any(speed <= 0) and not scenario.aircraft.hovers:
         raise ValueError("v must be nonzero in every slot: the propulsion power c2/||v|| is infinite at rest")
     r = rate(scenario, q, worst_case)
     e = energy(scenario, v, a)

@@ -38,13 +38,14 @@ NAMED_STARTS: Mapping[str, Callable] = {
 AUTO_STARTS = {
     "ee": ("straight", "over-source", "loiter-ccw", "loiter-cw", "hover-source"),
     "throughput": ("hover-ccw", "hover-cw", "over-source", "straight", "hover-best"),
+    "energy": ("straight", "over-source", "loiter-ccw", "loiter-cw", "hover-source"),
 }
 #: SCA iterations from each start of "auto" on the first stage's slots before they are ranked (0:
 #: ranked by the start's own objective); the best one goes on. In Table I's cases, ranking the EE
 #: starts after 1 iteration picks the same starts as after 2 (the start of the best converged
 #: result, or one within 0.3 % of it); the hover starts have 98 % of Max Throughput's sum
 #: throughput before any iteration, the others less than 55 %.
-AUTO_RANK_ITERATIONS = {"ee": 1, "throughput": 0}
+AUTO_RANK_ITERATIONS = {"ee": 1, "throughput": 0, "energy": 1}
 #: Values of ``strategy``; see :class:`SolveOptions`.
 STRATEGIES = ("coarse-to-fine", "merged", "algorithm1")
 
@@ -244,7 +245,8 @@ def describe_start(options: SolveOptions | None = None, objective: str = "ee") -
 
     Generated from the options and from :data:`AUTO_STARTS`, :data:`AUTO_RANK_ITERATIONS`
     and ``coarse_dt``, so a page that glues it cannot contradict what ``solve`` does.
-    ``objective`` is "ee" (Max EE, Max EE without jamming) or "throughput" (Max Throughput).
+    ``objective`` is "ee" (Max EE, Max EE without jamming), "throughput" (Max Throughput) or
+    "energy" (the least energy).
 
     Examples
     --------
@@ -259,7 +261,7 @@ def describe_start(options: SolveOptions | None = None, objective: str = "ee") -
         names = AUTO_STARTS[objective]
         listed = ", ".join(f'"{n}"' for n in names[:-1]) + f' and "{names[-1]}"'
         k = min(AUTO_RANK_ITERATIONS[objective], options.max_outer)
-        measure = "EE" if objective == "ee" else "sum throughput"
+        measure = {"ee": "EE", "throughput": "sum throughput", "energy": "energy"}[objective]
         stage = (
             f"on {options.coarse_dt:g} s slots (the first stage of coarse-to-fine, where it applies)"
             if options.strategy == "coarse-to-fine"

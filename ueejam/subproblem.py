@@ -36,8 +36,9 @@ from dataclasses import dataclass, field
 import cvxpy as cp
 import numpy as np
 
-from . import aircraft, bounds, conic, model
+from . import bounds, conic, model
 from .dpp import CompiledCache, ParameterSet
+from .objectives import KINDS, objective_from
 from .scenario import Scenario
 
 LENGTH_UNIT = 100.0  # m: squared distances are in units of (100 m)^2 (errata: erratum-numerics)
@@ -54,7 +55,10 @@ SOLVER = conic.SOLVER
 #: their duality gap stalled just above the tolerance. A relative gap of 1e-6 (on an
 #: objective that is bounded by the tolerance of the outer loop, 1e-3) ends them "optimal".
 SOLVER_OPTIONS = dict(tol_feas=1e-7, tol_gap_abs=1e-6, tol_gap_rel=1e-6)
-OBJECTIVES = ("ee", "throughput")
+#: The kinds of subproblem, one per kind of objective (:mod:`ueejam.objectives`).
+OBJECTIVES = KINDS
+#: The energy (J) per second of flight in which the least-energy subproblem sees its objective.
+ENERGY_SCALE = 100.0
 
 
 class SolverError(RuntimeError):
@@ -135,7 +139,8 @@ class SubproblemSolution:
 
     ``numerator`` is sum_n R~^l[n] (kbit/s, Table I's convention), ``denominator`` is
     E~_UAV (J), ``objective`` is F(lambda) = numerator - lambda * denominator for the EE
-    problem, or the numerator for Max Throughput. ``solve_time`` is the solver's own
+    problem, the numerator for Max Throughput, the denominator for the least-energy
+    problem. ``solve_time`` is the solver's own
     time and ``wall_time`` includes cvxpy's compilation.
     """
 
@@ -227,6 +232,13 @@ class Subproblem:
     constraints: dict
     data: ParameterSet = field(default_factory=ParameterSet, repr=False)
     key: tuple = field(default=(), repr=False)
+    floor: cp.Parameter | None = field(default=None, repr=False)
+
+    def set_objective(self, objective) -> Subproblem:
+        """Set the objective's own data (the floor of ``LeastEnergy``, kbit); returns self."""
+        if self.floor is not None:
+            self.floor.value = float(objective.min_kbit)
+        return self
 
     def update(self, scenario: Scenario, point: ExpansionPoint) -> Subproblem:
         """Move the problem to ``point`` of ``scenario`` (same shape) by setting its parameters; returns self.
@@ -266,6 +278,10 @@ class Subproblem:
         var, stats = self.variables, self.problem.solver_stats
         num = float(self.numerator.value)
         den = None if self.denominator is None else float(self.denominator.value)
+        if self.objective_kind == "ee":
+            value = num - float(self.lam.value) * den  # F(lambda) of (25)
+        else:
+            value = num if self.objective_kind == "throughput" else den
         q, v, a = trajectory_values(var["q"], var["v"], var["a"])
         return SubproblemSolution(
             q=q,
@@ -278,31 +294,31 @@ class Subproblem:
             rate_lb=np.asarray(self.rate_lb.value, dtype=float),
             numerator=num,
             denominator=den,
-            objective=num - float(self.lam.value) * den if den is not None else num,
+            objective=value,
             solve_time=float(stats.solve_time or 0.0),
             wall_time=wall,
             solver_iterations=stats.num_iters,
         )
 
 
-def build(scenario: Scenario, point: ExpansionPoint, objective: str = "ee", bound_height: bool = True) -> Subproblem:
+def build(scenario: Scenario, point: ExpansionPoint, objective="ee", bound_height: bool = True) -> Subproblem:
     """Build the convex subproblem (25) around ``point``.
 
     Parameters
     ----------
     scenario : Scenario
-        The design scenario; its jammers are the ones the subproblem defends against
-        (pass ``scenario.without_jammers()`` for "Max EE without jamming"). Its channel
-        (:func:`ueejam.bounds.channel_terms`: free space or LoS/NLoS) supplies (13) and
-        (23), its jammer uncertainty (:func:`ueejam.bounds.uncertainty_set`: known
-        positions, or disks of radius ``jammer_radius`` > 0, the robust extension) the
-        squared horizontal distance to each jammer's worst point and its lower bound in
-        (23); every combination builds, and the problem stays a second-order cone program.
+        The design scenario; its parts supply their terms: the aircraft its speed floor and
+        power bound, the channel (13) and (23), the jammers (19)-(23) on their uncertainty
+        set (known positions, or disks of radius ``jammer_radius`` > 0), every extra
+        constraint its restriction; every combination builds, and the problem stays a
+        second-order cone program. Pass ``scenario.without_jammers()`` for "Max EE
+        without jamming".
     point : ExpansionPoint
         The previous iterate (q_f, v_f) with its tight slacks, in SI units.
-    objective : {"ee", "throughput"}
-        "ee" builds F(lambda) of eq. (25); "throughput" drops the denominator of (24)
-        (the "Max Throughput" benchmark, :ref:`erratum-benchmarks`).
+    objective : objective or {"ee", "throughput", "energy"}
+        An objective of :mod:`ueejam.objectives` or its kind: "ee" builds F(lambda) of eq.
+        (25); "throughput" drops the denominator of (24) (the "Max Throughput" benchmark,
+        :ref:`erratum-benchmarks`); "energy" minimises E~ with the floor dt sum R~^l >= min_kbit.
     bound_height : bool
         Include the UAV's height H^2 in the jammer-distance bound (22). False uses the
         bound as printed, which underestimates every jammer distance by H^2 (:ref:`erratum-height`).
@@ -315,16 +331,28 @@ def build(scenario: Scenario, point: ExpansionPoint, objective: str = "ee", boun
     :func:`compiled` keeps one per shape for the algorithms. Every call of ``build``
     returns a new problem.
     """
-    return template(scenario, objective, bound_height).update(scenario, point)
+    sp = template(scenario, objective, bound_height).update(scenario, point)
+    return sp if isinstance(objective, str) else sp.set_objective(objective)
 
 
-def template(scenario: Scenario, objective: str = "ee", bound_height: bool = True) -> Subproblem:
-    """The parameterised subproblem (25) of ``scenario``'s shape, at no point yet (:meth:`Subproblem.update`)."""
-    if objective not in OBJECTIVES:
-        raise ValueError(f"objective must be one of {OBJECTIVES}, got {objective!r}")
+def _kind(objective) -> str:
+    if isinstance(objective, str) and objective in OBJECTIVES:
+        return objective
+    if isinstance(objective, str):
+        raise ValueError(
+            f"objective must be one of {OBJECTIVES} or an objective of ueejam.objectives, got {objective!r}"
+        )
+    return objective_from(objective).kind
+
+
+def template(scenario: Scenario, objective="ee", bound_height: bool = True) -> Subproblem:
+    """The parameterised subproblem (25) of ``scenario``'s shape, at no point yet (:meth:`Subproblem.update`).
+
+    It iterates over the scenario's parts, each adding its terms and the parameters they need.
+    """
+    kind = _kind(objective)
     s = scenario
-    link = bounds.channel_terms(s, bound_height)  # free space or LoS/NLoS: its (13) and (23)
-    N, M, ell, u = s.N, s.M, LENGTH_UNIT, SPEED_UNIT
+    N, ell, u = s.N, LENGTH_UNIT, SPEED_UNIT
     par = ParameterSet()  # the data, each parameter with the function that computes it at a point
 
     q, v, a = trajectory_variables(N)
@@ -332,7 +360,6 @@ def template(scenario: Scenario, objective: str = "ee", bound_height: bool = Tru
     # L[n] = L_f[n] l[n], I[n] = I_f[n] i[n], d_m[n] = d_f[n, m] delta[n, m].
     l = cp.Variable(N, name="l", pos=True)
     i = cp.Variable(N, name="i", pos=True)
-    delta = cp.Variable((N, M), name="delta") if M else None
     L_f = par.add(lambda s, p: p.L, N, nonneg=True, name="L_f")
     I_f = par.add(lambda s, p: p.I, N, nonneg=True, name="I_f")
     L, I = cp.multiply(L_f, l), cp.multiply(I_f, i)
@@ -342,22 +369,16 @@ def template(scenario: Scenario, objective: str = "ee", bound_height: bool = Tru
     v_f = par.add(lambda s, p: p.v / u, (N, 2), name="v_f")
     v_f_sq = par.add(lambda s, p: np.sum((p.v / u) ** 2, axis=1), N, nonneg=True, name="||v_f||^2")
     V_l = 2 * cp.sum(cp.multiply(v_f, v), axis=1) - v_f_sq
-    # the aircraft's power model: (17), and for "ee" (11b), (18) with tau (fixed-wing) or the slack y (rotary-wing)
-    air = aircraft.of(s).terms(s, v, a, V_l, par, objective, SPEED_UNIT, ACCEL_UNIT)
+    # the aircraft: (17), and with the energy (11b), (18) with tau (fixed-wing) or the slack y (rotary-wing)
+    energy = kind != "throughput"
+    air = s.aircraft.terms(s, v, a, V_l, par, energy, SPEED_UNIT, ACCEL_UNIT)
     con.update(air.speed)
-    con["(13)"] = link.source(s, par, q, l, ell)  # P_s g_su[n] >= 1/L[n]
+    con["(13)"] = s.channel.source_terms(s, par, q, l, ell, bound_height)  # P_s g_su[n] >= 1/L[n]
     noise = par.add(lambda s, p: s.noise_power / p.I, N, nonneg=True, name="sigma^2/I_f")
-    if M:
-        # (19) sum_m P_m beta0 / d_m[n] + sigma^2 <= I[n], divided by I_f[n]
-        jam_coef = par.add(_jammer_coefficient, (N, M), nonneg=True, name="(19)")
-        con["(19)"] = [cp.sum(cp.multiply(jam_coef, cp.inv_pos(delta)), axis=1) + noise <= i]
-        con["(21)"] = [delta >= 0]  # d_m[n] >= 0
-        # (23) d_m[n] <= q^l_{u,m}[n]: the channel's bound on the uncertainty set's lower bound rho^l_m of (22),
-        # an affine function of q whose coefficients (each jammer's worst point at q_f) are parameters
-        rho = par.add(_rho_tangent, (N, M), (N, M), (N, M), name="(22)")
-        con["(23)"] = link.jammer(s, par, bounds.affine_rows(q, *rho), delta, ell)
-    else:
-        con["(14)"] = [noise <= i]  # no jammers: sigma^2 <= I[n]
+    jammer_con, delta = s.jammers.terms(s, par, q, i, noise, ell, bound_height)  # (19)-(23), or (14)
+    con.update(jammer_con)
+    for extra in s.constraints:  # each extra constraint's restriction around the expansion point
+        con[extra.label] = extra.terms(s, par, q, ell)
 
     # (15), kbit/s: R_f + A L_f (l - 1) + B I_f (i - 1)
     R_f, A_L, B_I = par.add(
@@ -366,67 +387,50 @@ def template(scenario: Scenario, objective: str = "ee", bound_height: bool = Tru
     rate_lb = R_f + cp.multiply(A_L, l - 1) + cp.multiply(B_I, i - 1)
     numerator = cp.sum(rate_lb)
     lam = cp.Parameter(nonneg=True, name="lambda", value=0.0)
-    scale = N * s.bandwidth / 1e3  # the solver sees the objective in bit/s/Hz per slot
+    scale = N * s.bandwidth / 1e3  # the solver sees the rate objectives in bit/s/Hz per slot
 
-    denominator, start_sq = None, None
-    if objective == "ee":
+    denominator, start_sq, floor = None, None, None
+    if energy:
         con.update(air.energy)
         if s.mass != 0 and s.v_start is None:
             # the tangent V^l[1] of Delta_K as a variable: lambda may multiply no parameter (DPP)
             start_sq = cp.Variable(name="V^l[1]")
             con["V^l[1]"] = [start_sq == V_l[0]]
         denominator = s.dt * cp.sum(air.power) + _delta_k_upper(s, v * u, start_sq)  # E~_UAV of (24), J
+    if kind == "energy":
+        floor = cp.Parameter(nonneg=True, name="min_kbit", value=0.0)
+        con["floor"] = [s.dt * numerator >= floor]  # dt sum R~^l >= min_kbit: the data delivered, kbit
+        problem = cp.Problem(cp.Minimize(denominator / (ENERGY_SCALE * s.T)), _flatten(con))
+    elif kind == "ee":
         problem = cp.Problem(cp.Minimize((lam * denominator - numerator) / scale), _flatten(con))  # (25)
     else:
         problem = cp.Problem(cp.Maximize(numerator / scale), _flatten(con))
 
-    variables = dict(
-        q=q,
-        v=v,
-        a=a,
-        tau=air.slack if s.aircraft == "fixed-wing" else None,
-        y=air.slack if s.aircraft == "rotary-wing" else None,
-        l=l,
-        i=i,
-        delta=delta,
-        L=L,
-        I=I,
-        d=None if delta is None else cp.multiply(par.add(lambda s, p: p.d, (N, M), nonneg=True, name="d_f"), delta),
-    )
-    sp = Subproblem(s, None, objective, problem, variables, lam, numerator, denominator, rate_lb, con)
-    sp.data, sp.key = par, shape_key(s, objective, bound_height)
+    variables = dict(q=q, v=v, a=a, tau=None, y=None, l=l, i=i, delta=delta, L=L, I=I)
+    if air.slack is not None:  # the aircraft's slack under its own name (tau or y)
+        variables[air.slack.name()] = air.slack
+    d_f = None if delta is None else par.add(lambda s, p: p.d, (N, s.M), nonneg=True, name="d_f")
+    variables["d"] = None if delta is None else cp.multiply(d_f, delta)
+    sp = Subproblem(s, None, kind, problem, variables, lam, numerator, denominator, rate_lb, con)
+    sp.data, sp.key, sp.floor = par, shape_key(s, kind, bound_height), floor
     return sp
 
 
-def _jammer_coefficient(s: Scenario, p: ExpansionPoint) -> np.ndarray:
-    """P_m beta0 / (d_f[n, m] I_f[n]): the coefficient of 1 / delta in (19) divided by I_f[n]."""
-    return s.jammer_powers[None, :] * s.beta0 / (p.d * p.I[:, None])
-
-
-def _rho_tangent(s: Scenario, p: ExpansionPoint) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The affine lower bound rho^l_m of (22) (the uncertainty set's, in (100 m)^2) as (c, g_x, g_y) at q_f."""
-    ell = LENGTH_UNIT
-    jammers, jam, q_f = bounds.uncertainty_set(s), s.jammer_array / ell, p.q / ell
-    if hasattr(jammers, "tangent_coefficients"):  # written out, as (22) is for known positions
-        return jammers.tangent_coefficients(q_f, jam)
-    return bounds.affine_coefficients(lambda q: jammers.rho_lower_bound(q, q_f, jam, ell), s.N)
-
-
 #: Scenario fields that enter the subproblem only through its parameters: two scenarios that differ
-#: in these alone share one compiled problem (the jammers' positions, powers and radii; the radio's
-#: powers and gains).
-DATA_FIELDS = ("jammers", "P_m", "jammer_radius", "P_s", "noise_dbm_per_hz", "beta0_db")
+#: in these alone share one compiled problem (the jammers part: positions, powers and radii; the
+#: radio's powers and gains).
+DATA_FIELDS = ("jammers", "P_s", "noise_dbm_per_hz", "beta0_db")
 
 
-def shape_key(scenario: Scenario, objective: str, bound_height: bool) -> tuple:
+def shape_key(scenario: Scenario, objective, bound_height: bool) -> tuple:
     """What fixes the compiled problem's structure: every scenario field but :data:`DATA_FIELDS`, M, the options.
 
-    N follows from T and dt; the aircraft, channel, kinematics, mass and boundary velocities,
-    the geometry of the source and the flight, and the objective and ``bound_height`` are
-    all in it.
+    N follows from T and dt; the aircraft (its mass included), channel, extra constraints,
+    kinematics and boundary velocities, the geometry of the source and the flight, and the
+    objective's kind and ``bound_height`` are all in it (a ``LeastEnergy`` floor is a parameter).
     """
     fields = tuple((f.name, getattr(scenario, f.name)) for f in dataclasses.fields(scenario))
-    return (tuple(kv for kv in fields if kv[0] not in DATA_FIELDS), scenario.M, objective, bool(bound_height))
+    return (tuple(kv for kv in fields if kv[0] not in DATA_FIELDS), scenario.M, _kind(objective), bool(bound_height))
 
 
 #: Compiled subproblems kept per process, least recently used dropped first (each thread has its own,
@@ -439,7 +443,7 @@ COMPILED_CACHE_SIZE = 16
 COMPILED = CompiledCache(COMPILED_CACHE_SIZE)
 
 
-def compiled(scenario: Scenario, point: ExpansionPoint, objective: str = "ee", bound_height: bool = True) -> Subproblem:
+def compiled(scenario: Scenario, point: ExpansionPoint, objective="ee", bound_height: bool = True) -> Subproblem:
     """The subproblem (25) at ``point``, reusing this thread's compiled problem of the same shape.
 
     The algorithms' builder (:func:`ueejam.algorithms.solve_with`): like :func:`build`, but
@@ -448,8 +452,8 @@ def compiled(scenario: Scenario, point: ExpansionPoint, objective: str = "ee", b
     :data:`COMPILED`, an LRU of :data:`COMPILED_CACHE_SIZE` problems.
     """
     key = shape_key(scenario, objective, bound_height)
-    sp = COMPILED.get(key, lambda: template(scenario, objective, bound_height))
-    return sp.update(scenario, point)
+    sp = COMPILED.get(key, lambda: template(scenario, objective, bound_height)).update(scenario, point)
+    return sp if isinstance(objective, str) else sp.set_objective(objective)
 
 
 def clear_compiled() -> None:

@@ -21,7 +21,7 @@ from typing import Any
 
 from matplotlib.figure import Figure
 
-from ..aircraft import AIRCRAFT_NAMES, DEFAULT_V_MIN
+from ..aircraft import AIRCRAFT_NAMES
 from ..algorithms import ALGORITHMS, TABLE_ORDER, Solution, solve, with_scenario
 from ..scenario import Scenario
 from ..subproblem import SolverError
@@ -111,7 +111,7 @@ class Explorer:
         if isinstance(radius, (tuple, list)):
             raise ValueError("the explorer uses one jammer_radius for all jammers; give a single number")
         self.jammer_radius = radius
-        self.aircraft = self.base.aircraft if aircraft is None else aircraft
+        self.aircraft = self.base.aircraft.name if aircraft is None else aircraft
         self.jammers = [tuple(j) for j in (self.base.jammers if jammers is None else jammers)]
         self.algorithms = _check_algorithms(algorithms)
         self.error: str | None = None
@@ -173,12 +173,12 @@ class Explorer:
     def _params(self) -> dict[str, Any]:
         """The fields of the scenario that the explorer sets (call with the lock held)."""
         params = dict(T=self.T, dt=self.dt, jammers=tuple(self.jammers), P_m=self.P_m, jammer_radius=self.jammer_radius)
-        if self.aircraft != self.base.aircraft:
+        if self.aircraft != self.base.aircraft.name:
             if self.aircraft not in AIRCRAFT_NAMES:
                 raise ValueError(
                     f"aircraft must be one of {', '.join(map(repr, AIRCRAFT_NAMES))}, got {self.aircraft!r}"
                 )
-            params.update(aircraft=self.aircraft, v_min=DEFAULT_V_MIN[self.aircraft])
+            params.update(aircraft=self.aircraft)  # another aircraft, with its own defaults (v_min above all)
         return params
 
     # ----------------------------------------------------------------- solving

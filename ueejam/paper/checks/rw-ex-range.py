@@ -24,8 +24,8 @@ test = {
                 },
                 {
                     "code": (
-                        ">>> _v = rotor.max_range_speed(s)\n"
-                        ">>> _ratio = float(rotor.level_power(s, _v)) / _v\n"
+                        ">>> _v = rotor.max_range_speed()\n"
+                        ">>> _ratio = float(rotor.level_power(_v)) / _v\n"
                         ">>> bool(abs(answer_rw_slope / _ratio - 1) <= 1e-4)\n"
                         "True"
                     ),
@@ -39,8 +39,8 @@ test = {
                 },
                 {
                     "code": (
-                        ">>> _v = rotor.max_range_speed(s)\n"
-                        ">>> _ratio = float(rotor.level_power(s, _v)) / _v\n"
+                        ">>> _v = rotor.max_range_speed()\n"
+                        ">>> _ratio = float(rotor.level_power(_v)) / _v\n"
                         ">>> bool(abs(answer_rw_slope / _ratio - 1) <= 1e-7)\n"
                         "True"
                     ),
