@@ -28,7 +28,8 @@ __version__ = "0.1.0"
 
 #: The public API, listed once (the book's API reference documents these names): the scenario and its
 #: parts, the objectives, the solver and its options, the results, and every named start. Plumbing
-#: that notebooks and the explorer also reach for (``track``, ``resample``, ``NAMED_STARTS``) is importable but not listed.
+#: that notebooks and the explorer also reach for (``track``, ``resample``, ``NAMED_STARTS``) is
+#: importable but not listed.
 __all__ = [
     "ALGORITHMS",
     "AlHourani",
