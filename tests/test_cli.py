@@ -3,15 +3,18 @@
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
+import re
 import subprocess
 import sys
+from importlib.metadata import version
 
 import numpy as np
 import pytest
 
 import ueejam
-from ueejam.cli import main
+from ueejam.cli import main, run_summary, split_values, sweep_designs, sweep_grid
 from ueejam.model import SUMMARY_LABELS
 from ueejam.paper.table1 import TOLERANCES
 
@@ -31,8 +34,9 @@ def test_table1_reproduces_the_paper(tmp_path, shared_cache):
     assert len(rows) == 12 and {r["algorithm"] for r in rows} == set(ueejam.ALGORITHMS)
     data = json.loads((out / "table1.json").read_text())
     versions = json.loads((out / "versions.json").read_text())  # what decides the digits, kept with them
-    from importlib.metadata import version
-
+    meta = json.loads((out / "table1.meta.json").read_text())
+    assert meta["versions"] == versions and versions["ueejam"] == ueejam.__version__
+    assert meta["units"]["ours_energy_j"] == "J" and set(meta["units"]) == set(rows[0])
     assert {k: versions[k] for k in ("numpy", "scipy", "cvxpy", "clarabel")} == {
         k: version(k) for k in ("numpy", "scipy", "cvxpy", "clarabel")
     }
@@ -85,6 +89,7 @@ def test_solve_with_overrides_and_algorithms_writes_records_that_reproduce_their
         np.testing.assert_allclose(rec.t, np.arange(41.0))
         assert rec.q.shape == (41, 2) and tuple(rec.q[0]) == rec.scenario.start
         assert rec.evaluate().summary() == pytest.approx(rec.metrics, rel=1e-12)  # the record reproduces itself
+        assert rec.record["versions"]["ueejam"] == ueejam.__version__ and rec.record["units"]["arrays"]["v"] == "m/s"
         assert f"{rec.metrics['energy_efficiency']:.6g}" in text
     assert main(args) == 0
     assert capsys.readouterr().out.count("loaded from the cache") == 2  # and says so, with the original time
@@ -124,3 +129,81 @@ print("EE", sol.metrics.table1_energy_efficiency, "rows", len(rows), "GUI", "uee
         text=True,
     )
     assert gui.returncode != 0 and "ipywidgets" in gui.stderr  # the blocking works: only the front end needs it
+
+
+def test_sweep_writes_one_csv_its_sidecar_and_the_trajectories(tmp_path, capsys):
+    out = tmp_path / "grid"
+    args = ["sweep", "--case", "2", "--set", "T=20", "--set", "dt=2", "--set", "P_m=0.05,0.2"]
+    args += ["--set", "guarantee=true,false", "--algorithm", "max-throughput", "max-ee", "--workers", "2"]
+    args += ["--out", str(out), "--cache", str(tmp_path / "c")]
+    assert main(args) == 0
+    text = capsys.readouterr().out
+    assert "4 design(s) x 2 algorithm(s) = 8 runs" in text and f"wrote {out / 'sweep.csv'}" in text
+    rows = list(csv.DictReader(open(out / "sweep.csv")))
+    assert len(rows) == 8 and [r["algorithm"] for r in rows] == ["max-throughput", "max-ee"] * 4
+    grid = [(r["P_m"], r["guarantee"]) for r in rows[::2]]
+    assert grid == [("0.05", "True"), ("0.05", "False"), ("0.2", "True"), ("0.2", "False")]
+    meta = json.loads((out / "sweep.json").read_text())
+    assert meta["grid"] == {"T": [20], "dt": [2], "P_m": [0.05, 0.2], "guarantee": [True, False]}
+    assert ueejam.Scenario.from_dict(meta["base"]) == ueejam.paper_case(2)
+    assert meta["versions"]["ueejam"] == ueejam.__version__ and meta["versions"]["cvxpy"] == version("cvxpy")
+    assert meta["units"]["P_m"] == "W" and meta["units"]["energy_j"] == "J" and set(meta["units"]) == set(rows[0])
+    for r in rows:
+        assert r["status"] == "optimal"
+        rec = ueejam.read_solution(out / r["solution"])
+        assert rec.scenario == ueejam.paper_case(2, T=20.0, dt=2.0, P_m=float(r["P_m"]))
+        assert rec.algorithm == r["algorithm"]
+        if r["algorithm"] == "max-ee":  # the benchmarks run without a guarantee (effective_options)
+            assert str(rec.record["options"]["guarantee"]) == r["guarantee"]
+        assert rec.evaluate().energy_efficiency == pytest.approx(float(r["energy_efficiency"]), rel=1e-12)
+        assert rec.record["versions"] == meta["versions"]
+        assert f"EE {float(r['energy_efficiency']):.6g} kbit/J" in text
+    assert main(args) == 0  # again: every run from the cache
+    assert list(csv.DictReader(open(out / "sweep.csv")))[0]["from_cache"] == "True"
+
+
+@pytest.mark.parametrize(
+    "settings, message",
+    [
+        (["speed=1,2"], r"--set speed: not a scenario field \(T, dt,"),
+        (["T=20", "dt=2,0.7"], r"design T=20, dt=0.7: T must be a whole number \(at least 2\) of slots of dt"),
+        (["T=20", "T=40"], r"--set T: given twice"),
+        (["P_m=0.1,,0.2"], r"--set P_m: an empty value in '0.1,,0.2'"),
+        (["T=20", "dt=2", "mu=-1"], r"design T=20, dt=2, mu=-1: mu must be"),
+        (["T"], r"--set takes NAME=V1,V2,\.\.\."),
+    ],
+)
+def test_sweep_refuses_a_bad_grid_before_solving(tmp_path, capsys, settings, message):
+    out = tmp_path / "grid"
+    args = ["sweep", *[a for s in settings for a in ("--set", s)], "--out", str(out), "--no-cache"]
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert re.search(message, err), err
+    assert not out.exists()  # nothing was solved or written
+
+
+def test_split_values_keeps_lists_whole():
+    assert split_values("0.05, 0.1,0.2") == ["0.05", "0.1", "0.2"]
+    assert split_values("[[0, 0], [300, 800]]") == ["[[0, 0], [300, 800]]"]
+    assert split_values("[0.1, 0.5],[0.2, 0.2]") == ["[0.1, 0.5]", "[0.2, 0.2]"]
+    assert split_values('"a,b",c') == ['"a,b"', "c"]
+    base = ueejam.Scenario(T=20.0, dt=2.0)
+    designs = sweep_designs(base, sweep_grid(["jammers=[[0, 0]],[[0, 0], [300, 800]]", "start=[-500, 0]"]))
+    assert [d[1].M for d in designs] == [1, 2] and all(d[2] == ueejam.SolveOptions() for d in designs)
+    assert list(designs[0][0]) == ["jammers", "scenario.start"]  # a start point is the scenario's column
+
+
+def test_a_design_returned_unchanged_says_so_instead_of_a_time():
+    sol = ueejam.solve(ueejam.Scenario(T=20.0, dt=2.0), "max-throughput")
+    assert run_summary(sol, 1.25).startswith("solved in 1.2 s, ") and f"{sol.solves} convex solves" in run_summary(
+        sol, 1.25
+    )
+    unchanged = dataclasses.replace(sol, algorithm="max-ee", history=(), start="max-throughput")
+    text = run_summary(unchanged, 1.25)
+    assert text.startswith("solved, converged, 0 convex solves: its start (max-throughput) returned unchanged")
+    assert "went to the other starts and the benchmarks" in text and "solved in" not in text
+    cached = run_summary(dataclasses.replace(unchanged, from_cache=True), 0.01)
+    assert (
+        cached
+        == "loaded from the cache in 0.0 s, converged, 0 convex solves: its start (max-throughput) returned unchanged"
+    )

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import csv
+import dataclasses
+import json
 import math
 from concurrent.futures import Executor, Future
 
@@ -11,7 +14,8 @@ import pytest
 import ueejam
 from ueejam.cache import ResultCache
 from ueejam.model import SUMMARY_KEYS
-from ueejam.sweeps import Task, computation, run_tasks
+from ueejam.provenance import versions
+from ueejam.sweeps import ZERO_SOLVES, SweepResult, Task, _row, computation, run_note, run_tasks, write_sweep
 
 
 def test_random_jammers_in_the_square_and_reproducible():
@@ -133,3 +137,60 @@ def test_a_non_robust_sweep_over_radii_is_one_computation(tmp_path):
         assert status == "optimal" and sol.scenario == task.scenario
         np.testing.assert_allclose(sol.q, solo.q, atol=1e-6)
         assert sol.metrics.energy_efficiency == pytest.approx(solo.metrics.energy_efficiency, rel=1e-6)
+
+
+def test_sweep_returns_the_solutions_of_its_rows(tmp_path):
+    scen = _scenarios()[:1]
+    res = ueejam.sweep(scen, ["max-throughput"], jobs=1, cache=tmp_path, progress=False, return_solutions=True)
+    assert isinstance(res, SweepResult) and len(res.rows) == len(res.solutions) == 1
+    (row,), (sol,) = res.rows, res.solutions
+    assert sol.algorithm == row["algorithm"] == "max-throughput" and sol.scenario == scen[0][1]
+    assert sol.metrics.summary() == pytest.approx({k: row[k] for k in SUMMARY_KEYS}, rel=1e-12)
+    assert row["note"] == "" and sol.solves == row["solves"] > 0
+    failed = ueejam.sweep(
+        scen,
+        ["max-throughput"],
+        jobs=1,
+        cache=False,
+        progress=False,
+        return_solutions=True,
+        solver_options={"max_iter": 1},
+    )
+    assert failed.solutions == [None] and failed.rows[0]["status"] == "solver: user_limit"
+    with pytest.raises(ValueError, match=r"rows and solutions differ in length: 1 and 0"):
+        SweepResult(res.rows, [])
+
+
+def test_a_start_returned_unchanged_is_noted_as_zero_convex_solves():
+    sol = ueejam.solve(ueejam.Scenario(T=20.0, dt=2.0), "max-throughput")
+    assert sol.solves > 0 and run_note(sol) == ""
+    unchanged = dataclasses.replace(sol, history=(), start="max-throughput")  # as the guarantee returns a benchmark
+    assert unchanged.solves == 0
+    assert run_note(unchanged) == f"{ZERO_SOLVES}: its start (max-throughput) returned unchanged"
+    assert ZERO_SOLVES == "converged, 0 convex solves"
+    row = _row(Task(sol.scenario, "max-ee"), (unchanged, "optimal", ""))
+    assert row["note"].startswith("converged, 0 convex solves") and row["solves"] == 0
+    assert _row(Task(sol.scenario, "max-ee"), (None, "invalid", "bad"))["note"] == ""  # a failure is not a note
+
+
+def test_write_sweep_writes_one_csv_its_sidecar_and_a_solution_file_per_run(tmp_path):
+    scen = _scenarios()[:1]
+    res = ueejam.sweep(
+        scen, ["max-throughput", "max-ee"], jobs=1, cache=tmp_path / "c", progress=False, return_solutions=True
+    )
+    written = write_sweep(tmp_path / "out", res, grid={"draw": [0]}, base=scen[0][1])
+    assert written[:2] == [tmp_path / "out" / "sweep.csv", tmp_path / "out" / "sweep.json"] and len(written) == 6
+    rows = list(csv.DictReader(open(written[0])))
+    meta = json.loads(written[1].read_text())
+    assert meta["format"] == "ueejam-sweep" and meta["grid"] == {"draw": [0]} and meta["csv"] == "sweep.csv"
+    assert ueejam.Scenario.from_dict(meta["base"]) == scen[0][1]
+    assert meta["versions"] == versions() and meta["versions"]["ueejam"] == ueejam.__version__
+    assert meta["columns"] == list(rows[0]) and set(meta["units"]) == set(rows[0])
+    assert (
+        meta["units"]["energy_efficiency"] == "kbit/J" and meta["units"]["T"] == "s" and meta["units"]["draw"] is None
+    )
+    for row, sol in zip(rows, res.solutions):
+        rec = ueejam.read_solution(tmp_path / "out" / row["solution"])
+        assert rec.algorithm == row["algorithm"] == sol.algorithm
+        assert rec.evaluate().energy_efficiency == pytest.approx(float(row["energy_efficiency"]), rel=1e-12)
+        assert rec.record["versions"] == versions() and rec.record["units"]["metrics"]["energy_j"] == "J"

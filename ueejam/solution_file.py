@@ -3,7 +3,9 @@
 :func:`write_solution` writes ``NAME.npz`` (the time vector ``t``, ``q`` with the start
 point as its first row, ``v``, ``a``, and the per-slot ``rate_bps`` and ``power_w``) and
 ``NAME.json`` (the scenario and options that produced it, the metrics, how it was
-solved, and the name of the ``.npz``). :func:`read_solution` reads the pair back; its
+solved, the name of the ``.npz``, and :func:`ueejam.provenance.provenance`: the versions of
+ueejam and the solver libraries, and the units of the scenario, the options, the metrics and
+the arrays). :func:`read_solution` reads the pair back; its
 :meth:`SolutionFile.evaluate` recomputes the metrics from the arrays and the scenario,
 which reproduces the stored ones.
 """
@@ -21,6 +23,7 @@ import numpy as np
 from .algorithms import Solution
 from .model import Metrics, evaluate, evaluate_worst_case
 from .options import SolveOptions
+from .provenance import ARRAY_UNITS, OPTION_UNITS, SCENARIO_UNITS, SUMMARY_UNITS, provenance
 from .scenario import Scenario
 
 #: The ``format`` entry of the JSON, and its version.
@@ -79,6 +82,9 @@ def write_solution(sol: Solution, path: str | Path) -> tuple[Path, Path]:
         "solves": sol.solves,
         "wall_time_s": sol.wall_time,
         "from_cache": sol.from_cache,
+        **provenance(
+            {"scenario": SCENARIO_UNITS, "options": OPTION_UNITS, "metrics": SUMMARY_UNITS, "arrays": ARRAY_UNITS}
+        ),
     }
     meta.write_text(json.dumps(record, indent=1) + "\n")
     return npz, meta
@@ -99,7 +105,8 @@ class SolutionFile:
     v, a : ndarray, shape (N, 2)
         Velocities (m/s) and accelerations (m/s^2) of the slots.
     record : dict
-        The JSON as written: ``metrics``, ``options``, ``start``, ``converged``, ...
+        The JSON as written: ``metrics``, ``options``, ``start``, ``converged``, ``versions``,
+        ``units`` (records written before these two lack them), ...
     """
 
     scenario: Scenario

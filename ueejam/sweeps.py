@@ -2,7 +2,10 @@
 
 :func:`ueejam.sweep` runs every algorithm on every scenario, in parallel, through the result
 cache (so an interrupted sweep resumes where it stopped), with a progress bar, and
-returns a tidy table: one row per run with its parameters, metrics and status.
+returns a tidy table: one row per run with its parameters, metrics and status (with
+``return_solutions=True``, a :class:`SweepResult` holding the solutions too).
+:func:`write_sweep` writes a sweep as records: one CSV, its sidecar JSON (the grid, the
+versions, the units of every column) and one solution file per run.
 
 The executor is any :class:`concurrent.futures.Executor`: by default a local process
 pool over the machine's cores; with a dask cluster, pass ``client.get_executor()``.
@@ -14,12 +17,14 @@ them again.
 from __future__ import annotations
 
 import csv
+import json
 import os
 import tempfile
 from collections.abc import Iterable, Mapping, Sequence
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from tqdm.auto import tqdm
@@ -28,7 +33,9 @@ from .algorithms import ALGORITHMS, Solution, design_scenario, with_scenario
 from .cache import ResultCache, resolve_cache
 from .model import SUMMARY_KEYS
 from .options import SolveOptions, solve_options
+from .provenance import column_units, provenance
 from .scenario import JAMMER_SQUARE, Scenario
+from .solution_file import write_solution
 from .subproblem import SolverError
 
 
@@ -174,8 +181,9 @@ def sweep(
     cache: ResultCache | str | Path | bool | None = None,
     progress: bool = True,
     options: SolveOptions | None = None,
+    return_solutions: bool = False,
     **option_values,
-) -> list[dict]:
+) -> list[dict] | SweepResult:
     """Run every algorithm on every scenario, in parallel, through the result cache.
 
     Parameters
@@ -195,12 +203,14 @@ def sweep(
         Show a tqdm progress bar.
     options : SolveOptions, optional
         The options of :func:`ueejam.solve` for every run.
+    return_solutions : bool
+        Return a :class:`SweepResult` (the rows and the solutions) instead of the rows alone.
     **option_values
         Fields of :class:`ueejam.SolveOptions` changing ``options``, as for :func:`ueejam.solve`.
 
     Returns
     -------
-    list of dict
+    list of dict, or SweepResult
         One row per run, with the columns (in this order): the params; ``algorithm``;
         ``T`` (s), ``M``, ``dt`` (s); ``status`` ("optimal", or why the run failed) and
         ``message`` (the failure's text, else ""); the scalar metrics under the names of
@@ -208,7 +218,11 @@ def sweep(
         ``throughput_kbit`` and ``energy_efficiency`` physical, ``energy_j``,
         ``table1_throughput_kbit`` and ``table1_energy_efficiency`` in Table I's convention,
         ``delta_k_j``, ``max_residual``; NaN for a failed run); ``solves``, ``converged``
-        and ``from_cache`` (loaded from the cache, not solved, in this call).
+        and ``from_cache`` (loaded from the cache, not solved, in this call); ``note``
+        (:func:`run_note`: :data:`ZERO_SOLVES` when the design is a start returned unchanged,
+        else ""). With ``return_solutions=True``, a :class:`SweepResult` of these rows and
+        the solutions, in the same order (None for a failed run). The units of the columns
+        are :func:`ueejam.provenance.column_units`.
     """
     if isinstance(algorithms, str):
         algorithms = (algorithms,)
@@ -227,7 +241,41 @@ def sweep(
         options=options,
         **option_values,
     )
-    return [_row(t, r) for t, r in zip(tasks, results)]
+    rows = [_row(t, r) for t, r in zip(tasks, results)]
+    return SweepResult(rows, [sol for sol, _, _ in results]) if return_solutions else rows
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """A sweep with its solutions: :func:`sweep` with ``return_solutions=True``.
+
+    Attributes
+    ----------
+    rows : list of dict
+        The table, as :func:`sweep` returns it.
+    solutions : list of Solution or None
+        The solution of each row, in the order of ``rows``; None where the run failed.
+    """
+
+    rows: list[dict]
+    solutions: list[Solution | None]
+
+    def __post_init__(self) -> None:
+        if len(self.rows) != len(self.solutions):
+            raise ValueError(f"rows and solutions differ in length: {len(self.rows)} and {len(self.solutions)}")
+
+
+#: The ``note`` of a run whose design is one of its starts returned unchanged (a benchmark, by the
+#: guarantee of :func:`ueejam.solve`): it converged without a convex solve of its own, so its time and
+#: solve counts are those of the other starts and benchmarks.
+ZERO_SOLVES = "converged, 0 convex solves"
+
+
+def run_note(sol: Solution | None) -> str:
+    """:data:`ZERO_SOLVES` with the start when ``sol`` is a start returned unchanged (no convex solve), else ""."""
+    if sol is None or sol.solves > 0:
+        return ""
+    return f"{ZERO_SOLVES}: its start ({sol.start}) returned unchanged"
 
 
 def _row(task: Task, result: tuple[Solution | None, str, str]) -> dict:
@@ -246,6 +294,7 @@ def _row(task: Task, result: tuple[Solution | None, str, str]) -> dict:
         row.update({k: float("nan") for k in SUMMARY_KEYS}, solves=0, converged=False, from_cache=False)
     else:
         row.update(sol.metrics.summary(), solves=sol.solves, converged=sol.converged, from_cache=sol.from_cache)
+    row["note"] = run_note(sol)
     return row
 
 
@@ -258,3 +307,53 @@ def write_csv(rows: Sequence[dict], path: str | Path) -> None:
         w = csv.DictWriter(fh, fieldnames=columns)
         w.writeheader()
         w.writerows(rows)
+
+
+#: The ``format`` entry of a sweep's sidecar JSON, and its version.
+SWEEP_FORMAT = ("ueejam-sweep", 1)
+
+
+def write_sweep(
+    out: str | Path,
+    result: SweepResult,
+    *,
+    grid: Mapping[str, Sequence[Any]] | None = None,
+    base: Scenario | None = None,
+) -> list[Path]:
+    """Write a sweep as ``out/sweep.csv``, ``out/sweep.json`` and ``out/trajectories/<row>-<algorithm>.npz/.json``.
+
+    Each row of the CSV gets a ``solution`` column naming its solution file's JSON (relative to
+    ``out``; "" for a failed run), written by :func:`ueejam.write_solution`. ``sweep.json`` holds
+    the format, the CSV's name, the ``grid`` (each swept setting and its values), the ``base``
+    scenario, the columns, and :func:`ueejam.provenance.provenance`: the versions of ueejam
+    and the solver libraries and the unit of every column.
+
+    Returns
+    -------
+    list of Path
+        The CSV, the JSON, then the solution files (``.npz`` and ``.json`` of each run).
+    """
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows, written = [], []
+    for i, (row, sol) in enumerate(zip(result.rows, result.solutions)):
+        name = ""
+        if sol is not None:
+            npz, meta = write_solution(sol, out / "trajectories" / f"{i:03d}-{row['algorithm']}")
+            written += [npz, meta]
+            name = meta.relative_to(out).as_posix()
+        rows.append({**row, "solution": name})
+    csv_path, json_path = out / "sweep.csv", out / "sweep.json"
+    write_csv(rows, csv_path)
+    columns = list(dict.fromkeys(k for r in rows for k in r))
+    sidecar = {
+        "format": SWEEP_FORMAT[0],
+        "version": SWEEP_FORMAT[1],
+        "csv": csv_path.name,
+        "grid": {k: list(v) for k, v in (grid or {}).items()},
+        "base": None if base is None else base.to_dict(),
+        "columns": columns,
+        **provenance(column_units(columns)),
+    }
+    json_path.write_text(json.dumps(sidecar, indent=1, default=str) + "\n")
+    return [csv_path, json_path, *written]

@@ -16,12 +16,12 @@ from pathlib import Path
 import numpy as np
 
 from ..algorithms import LABELS, TABLE_ORDER, Solution
-from ..cache import solver_versions
 from ..initial import FEASIBILITY_TOL
 from ..model import SUMMARY_LABELS
 from ..options import TABLE1_OPTIONS, SolveOptions
+from ..provenance import column_units, provenance
 from ..scenario import paper_case
-from ..sweeps import Task, run_tasks, write_csv
+from ..sweeps import Task, run_note, run_tasks, write_csv
 
 #: Largest relative differences from the paper that the reproduction accepts.
 TOLERANCES = {"table1_throughput_kbit": 0.10, "energy_j": 0.20, "average_speed": 0.15}
@@ -125,6 +125,7 @@ def table1_rows(solutions: dict[tuple[str, int], Solution]) -> list[dict]:
         row["start"] = sol.start
         row["converged"] = sol.converged
         row["wall_time_s"] = sol.wall_time
+        row["note"] = run_note(sol)
         rows.append(row)
     return rows
 
@@ -213,17 +214,23 @@ def table1_html(rows: list[dict]) -> str:
 
 
 def write_table1(out: str | Path, rows: list[dict], solutions: dict[tuple[str, int], Solution]) -> list[Path]:
-    """Write ``table1.csv``, ``table1.json``, ``versions.json`` and ``trajectories/<algorithm>-case<k>.npz`` (q, v, a).
+    """Write ``table1.csv``, ``table1.json``, ``table1.meta.json``, ``versions.json`` and the trajectories.
 
-    ``versions.json`` holds the versions of the libraries that decide the digits
-    (:func:`ueejam.cache.solver_versions`: numpy, scipy, cvxpy, Clarabel and Python).
+    ``table1.meta.json`` is :func:`ueejam.provenance.provenance` of the table: the versions of
+    ueejam and of the libraries that decide the digits (numpy, scipy, cvxpy, Clarabel, Python)
+    and the unit of every column. ``versions.json`` holds the same versions alone, as a flat
+    mapping (the Table I page reads it). The trajectories are
+    ``trajectories/<algorithm>-case<k>.npz`` (q, v, a).
     """
     out = Path(out)
     (out / "trajectories").mkdir(parents=True, exist_ok=True)
-    written = [out / "table1.csv", out / "table1.json", out / "versions.json"]
+    written = [out / "table1.csv", out / "table1.json", out / "table1.meta.json", out / "versions.json"]
     write_csv(rows, written[0])
     written[1].write_text(json.dumps(rows, indent=2, default=float))
-    written[2].write_text(json.dumps(solver_versions(), indent=2) + "\n")
+    columns = list(dict.fromkeys(k for r in rows for k in r))
+    meta = {"csv": written[0].name, "columns": columns, **provenance(column_units(columns))}
+    written[2].write_text(json.dumps(meta, indent=1) + "\n")
+    written[3].write_text(json.dumps(meta["versions"], indent=2) + "\n")
     for (alg, k), sol in solutions.items():
         path = out / "trajectories" / f"{alg}-case{k}.npz"
         np.savez(path, q=sol.q, v=sol.v, a=sol.a)
