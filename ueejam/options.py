@@ -40,10 +40,10 @@ AUTO_STARTS = {
     "throughput": ("hover-ccw", "hover-cw", "over-source", "straight", "hover-best"),
 }
 #: SCA iterations from each start of "auto" on the first stage's slots before they are ranked (0:
-#: ranked by the start's own objective); the best one goes on. In Table I's cases, ranking the EE
-#: starts after 1 iteration picks the same starts as after 2 (the start of the best converged
-#: result, or one within 0.3 % of it); the hover starts have 98 % of Max Throughput's sum
-#: throughput before any iteration, the others less than 55 %.
+#: ranked by the start's own objective); the best one goes on. Whether these counts pick the same
+#: starts as longer rankings in Table I's cases is measured, not stated here: rank each start of
+#: ``AUTO_STARTS`` yourself (``solve(s, alg, start=name)``), as the book's "beyond Algorithm 1" page
+#: does, and ``python -m benchmarks solver`` times the default against Algorithm 1 as printed.
 AUTO_RANK_ITERATIONS = {"ee": 1, "throughput": 0}
 #: Values of ``strategy``; see :class:`SolveOptions`.
 STRATEGIES = ("coarse-to-fine", "merged", "algorithm1")
@@ -211,9 +211,25 @@ SolveOptions.__doc__ = SolveOptions.__doc__.replace(
 )
 
 
-#: Table I's options (the defaults, written out): every named start ranked after one SCA step
-#: ("auto"), the paper's straight line among them, and the benchmark guarantee.
-TABLE1_OPTIONS = SolveOptions(start="auto")
+#: Table I's options, every one written out, so that a change of a default of :class:`SolveOptions`
+#: does not change Table I unseen: every named start ranked after one SCA step ("auto"), the paper's
+#: straight line among them; coarse-to-fine on 2 s slots; the paper's thresholds; the benchmark
+#: guarantee; H^2 kept in (22). ``solver_options=()`` is ueejam's own Clarabel settings
+#: (:data:`ueejam.subproblem.SOLVER_OPTIONS`), which Table I depends on too.
+TABLE1_SETTINGS: Mapping[str, Any] = {
+    "start": "auto",
+    "strategy": "coarse-to-fine",
+    "mu": 1e-3,
+    "eta": 10.0,
+    "max_outer": 200,
+    "max_inner": 50,
+    "coarse_dt": 2.0,
+    "guarantee": True,
+    "solver_options": (),
+    "bound_height": True,
+    "robust": True,
+}
+TABLE1_OPTIONS = SolveOptions(**TABLE1_SETTINGS)
 #: Algorithm 1 as printed: the nested loops from the straight-line start, at the scenario's slots
 #: only, with no guarantee (the straightforward strategy of ``python -m benchmarks solver``).
 AS_PRINTED = SolveOptions(strategy="algorithm1", start="straight", guarantee=False)
