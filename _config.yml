@@ -50,6 +50,7 @@ sphinx:
   local_extensions:
     offline_mathjax: book/_ext  # MathJax from the book itself, not a CDN
     page_assets: book/_ext  # each script once (a clean console), the book's stylesheet book/_static/ueejam.css
+    bench_results: book/_ext  # the notebooks read the benchmarks' records of benchmarks/results/ ($UEEJAM_BENCH_RESULTS)
     parallel_execution: book/_ext  # the stale notebooks run side by side (jupyter-cache's executor), then myst-nb reads them
     student_edition: book/_ext  # UEEJAM_STUDENT_EDITION=1: the book without solutions (README, "Student edition")
   extra_extensions:

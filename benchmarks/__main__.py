@@ -78,9 +78,9 @@ def _arrivals(args) -> int:
 
 
 def _classroom(args) -> int:
-    from ueejam.classroom.records import RECORDS, save_record
+    from ueejam.classroom.records import save_record
 
-    from .classroom import SERVERS
+    from .classroom import RECORDS, SERVERS
     from .hub import HUB_RECORDS, save_comparison
 
     servers = SERVERS if args.server == "both" else (args.server,)

@@ -96,9 +96,10 @@ LOOPBACK_ONLY = "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE localhost, EXCLU
 #: work goes first and the browsers take the cores it leaves.
 GENERATOR_NICE = 10
 #: Students per Chromium (each in a context of its own). In a class every student has a
-#: browser of their own; here one Chromium for 30 pages made its browser process, which
+#: browser of their own; here one Chromium for a whole class makes its browser process, which
 #: carries every page's network and IPC, the bottleneck of the updates, and one Chromium
-#: per student took the machine's memory (about 250 MB each, 30 at once), so a few share one.
+#: per student takes the machine's memory (a record's ``machine`` and ``memory_gb`` say what a
+#: run of this bench had and took), so a few share one.
 STUDENTS_PER_BROWSER = 5
 #: In a "real" class (``ueejam.classroom.records.BEHAVIOURS``) each student also reloads their page
 #: once, at a random time; SECOND_TAB_SHARE of them open a second tab and close it after its
@@ -134,10 +135,13 @@ HUB_LOG_ERRORS = ("[E ",)
 HUB_RUNNING = "JupyterHub is now running at"
 #: What the hub logs when it is told to stop: the end of the class in its log.
 HUB_STOPPING = "initiating shutdown"
+#: Where ``--record`` keeps the class server's runs (the book's explorer page reads them, as
+#: ``ueejam.classroom.records.RECORDS``).
+RECORDS = Path(__file__).resolve().parent / "results" / "classroom-bench.json"
 #: The hub's idle time before the culler stops a student's server: longer than a student's pause between
 #: two changes (:data:`INTERVAL_S`), which the hub does not see as activity, and than a server's first
-#: page takes when a class arrives at once (with 60 s, 30 students arriving on a loaded machine had
-#: servers stopped under pages still loading: "424" on the page).
+#: page takes when a class arrives at once (a shorter cull stops servers under pages still loading:
+#: "424" on the page; ``python -m benchmarks classroom --server hub`` counts those as errors).
 HUB_CULL_S = 120
 #: Where a class is served: the class server (``python -m ueejam classroom``), or a JupyterHub with a server
 #: per student (``deploy/jupyterhub_config.py``).

@@ -37,13 +37,12 @@ import tempfile
 import time
 from pathlib import Path
 
-from ueejam.dpp import COMPILE_RECORD
-
 from .host import host_loop_s
 
 ROOT = Path(__file__).resolve().parents[1]
-#: Where ``--record`` keeps the run (the book's performance page reads it).
-RECORD = COMPILE_RECORD
+#: Where ``--record`` keeps the run (the book's performance page reads it, as
+#: ``ueejam.paper.booktools.COMPILE_RECORD``).
+RECORD = ROOT / "benchmarks" / "results" / "compile-bench.json"
 #: Table I's cases of the breakdown (the issue's: the smallest and the largest).
 CASES = (1, 4)
 #: The parts of a solve's wall time, in the order printed.

@@ -25,6 +25,7 @@ from pathlib import Path
 from ueejam.cache import private_directory
 from ueejam.classroom.hub import (
     DEFAULT_URL,
+    hub_record,
     install_app,
     singleuser_args,
     singleuser_environment,
@@ -32,6 +33,9 @@ from ueejam.classroom.hub import (
     student_limits,
 )
 from ueejam.classroom.solvequeue import default_slots
+
+#: The repository this config is in: its benchmarks/results/ hold the hub bench's recorded runs.
+ROOT = Path(__file__).resolve().parents[1]
 
 c = get_config()  # noqa: F821 (JupyterHub's config loader defines it)
 
@@ -94,7 +98,7 @@ c.Spawner.http_timeout = 300
 # the limits measured per student (ueejam.classroom.hub.student_limits); a local process spawner
 # passes them to the server as MEM_LIMIT and CPU_LIMIT but does not enforce them (book/classroom.md)
 try:
-    limits = student_limits()  # from benchmarks/results/hub-bench.json, in the repository
+    limits = student_limits(hub_record(ROOT / "benchmarks" / "results" / "hub-bench.json"))  # in the repository
 except (OSError, ValueError) as missing:
     print(f"no limits per student: {missing} (run python -m benchmarks classroom --server hub --record)")
 else:

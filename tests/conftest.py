@@ -2,9 +2,17 @@
 
 from __future__ import annotations
 
+import os
+from pathlib import Path
+
 import pytest
 
 import ueejam
+from ueejam.paper.booktools import BENCH_RESULTS_ENV
+
+# the benchmarks' recorded runs that the book and the classroom read: the repository's, for every test and the
+# notebooks' kernels (which inherit the environment), as the book's build sets them (book/_ext/bench_results.py)
+os.environ.setdefault(BENCH_RESULTS_ENV, str(Path(__file__).resolve().parents[1] / "benchmarks" / "results"))
 
 #: The marks of the tests left to the full run: they run notebooks or build the book, drive a
 #: browser, serve a class or install the wheel, or reproduce the paper at full size.

@@ -91,3 +91,33 @@ def test_a_wide_table_gets_a_smaller_font_in_the_pdf_only():
     assert "raw" not in html_to_markdown(html_table([{"a": 1}], columns[:1]))
     signs = html_to_markdown(html_table([{"a": -0.004, "b": "a-1"}], [("a", "A", "+.1%"), ("b", "B", "")]))
     assert "| \u22120.4% | a-1 |" in signs  # a minus sign LaTeX does not break after; a hyphen in a word stays
+
+
+def test_benchmark_records_are_found_where_the_caller_says(tmp_path, monkeypatch):
+    from pathlib import Path
+
+    from ueejam.classroom.records import RECORDS, load_records, save_record
+    from ueejam.paper.booktools import BENCH_RESULTS_ENV, COMPILE_RECORD, BenchResult
+
+    monkeypatch.delenv(BENCH_RESULTS_ENV)
+    with pytest.raises(ValueError, match=r"compile-bench.json is a benchmark record of the repository .*UEEJAM_BENCH"):
+        Path(COMPILE_RECORD)
+    with pytest.raises(ValueError, match=r"classroom-bench.json is a benchmark record"):
+        load_records()
+    monkeypatch.setenv(BENCH_RESULTS_ENV, str(tmp_path))
+    assert Path(RECORDS) == tmp_path / "classroom-bench.json" and Path(BenchResult("x.json")) == tmp_path / "x.json"
+    save_record({"students": 3, "behaviour": "steady", "spares": 2}, RECORDS)
+    assert load_records() == [{"students": 3, "behaviour": "steady", "spares": 2}]
+
+
+def test_no_module_of_the_package_names_a_repository_path():
+    """The wheel has no benchmarks/: the package takes the path of a benchmark record from its caller."""
+    import re
+    from pathlib import Path
+
+    import ueejam
+
+    built = re.compile(r"""/ *["']benchmarks["']|["']benchmarks/results""")  # a path joined in code
+    for path in Path(ueejam.__file__).parent.rglob("*.py"):
+        assert not built.search(path.read_text()), path.name
+    assert built.search('ROOT / "benchmarks" / "results"') and built.search('Path("benchmarks/results/x.json")')

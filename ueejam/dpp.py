@@ -14,7 +14,6 @@ from __future__ import annotations
 import threading
 from collections import OrderedDict
 from collections.abc import Callable
-from pathlib import Path
 from typing import Any
 
 import cvxpy as cp
@@ -104,8 +103,3 @@ class CompiledCache:
 
     def __len__(self) -> int:
         return len(self._entries)
-
-
-# Where ``python -m benchmarks compile --record`` keeps its figures, in the repository beside the
-# package (not in the wheel); the book's performance page reads them.
-COMPILE_RECORD = Path(__file__).resolve().parents[1] / "benchmarks" / "results" / "compile-bench.json"

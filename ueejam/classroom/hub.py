@@ -35,7 +35,7 @@ import shutil
 from dataclasses import dataclass
 from pathlib import Path
 
-from .records import RECORDS
+from ..paper.booktools import BenchResult
 from .server import (
     _THREAD_VARS,
     ENV_DIR,
@@ -159,9 +159,10 @@ def student_limits(record: dict | None = None) -> StudentLimits:
     )
 
 
-#: The hub bench's records (``python -m benchmarks classroom --server both --record``), beside the class
-#: server's (:data:`ueejam.classroom.records.RECORDS`), in the repository, not in the wheel.
-HUB_RECORDS = RECORDS.with_name("hub-bench.json")
+#: The hub bench's records (``python -m benchmarks classroom --server both --record``) by their file name,
+#: found in ``$UEEJAM_BENCH_RESULTS`` when read (:class:`ueejam.paper.booktools.BenchResult`: the
+#: repository's benchmarks/results/, not in the wheel), beside the class server's.
+HUB_RECORDS = BenchResult("hub-bench.json")
 #: The share of a node's cores and memory kept for the system rather than for students' pods.
 NODE_RESERVED = 0.1
 

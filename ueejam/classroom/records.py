@@ -1,8 +1,11 @@
 """The classroom bench's recorded runs, as the book and a lecturer read them.
 
 ``python -m benchmarks classroom --record`` (``benchmarks/classroom.py``, in the
-repository) keeps its measurements in :data:`RECORDS`; the book's explorer page reads them
-here, and :func:`class_needs` scales one of them to another class size.
+repository) keeps its measurements in its ``RECORDS`` file and passes that path here;
+the book's explorer page reads them (:data:`RECORDS`, the file by its name), and
+:func:`class_needs` scales one of them to another class size. The package does not know
+where the repository is: the caller passes a path, or sets
+:data:`ueejam.paper.booktools.BENCH_RESULTS_ENV` (the book's build and the tests do).
 """
 
 from __future__ import annotations
@@ -10,9 +13,11 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-#: Where the classroom bench keeps its measurements for the book (one record per class size): in the
-#: repository's benchmarks/results/, beside the package (not in the wheel).
-RECORDS = Path(__file__).resolve().parents[2] / "benchmarks" / "results" / "classroom-bench.json"
+from ..paper.booktools import BenchResult
+
+#: The classroom bench's records (one per class size, behaviour and spare kernels) by their file name,
+#: found in ``$UEEJAM_BENCH_RESULTS`` (the repository's benchmarks/results/, not in the wheel) when read.
+RECORDS = BenchResult("classroom-bench.json")
 #: Kernels started beyond one per student (a reload takes a fresh kernel).
 SPARE_KERNELS = 2
 #: How the bench's students behave: "steady" (each opens one page and keeps it) or "real" (they
@@ -25,7 +30,7 @@ def _record_key(record: dict) -> tuple[int, int, int]:
     return record["students"], BEHAVIOURS.index(record["behaviour"]), 1 if spares is None else -spares
 
 
-def save_record(record: dict, path: str | Path = RECORDS) -> None:
+def save_record(record: dict, path: str | Path) -> None:
     """Add ``record`` to the records at ``path``, replacing the one of the same class size, behaviour and
     spare kernels (``spares``, the server's kernels kept ready: 0, on demand)."""
     path = Path(path)
@@ -49,7 +54,7 @@ def class_needs(record: dict, students: int, spare: int = SPARE_KERNELS) -> dict
     Memory is one kernel's resident size (the median kernel of the run) per student and
     spare; the proportional size (shared pages counted once, as on one machine) gives the
     lower figure. CPU is the run's server CPU-seconds per student-minute, as cores busy on
-    average; a re-solve wants one core for about a second at the time.
+    average; a re-solve wants one core while it runs (its time: ``python -m benchmarks explorer``).
 
     Returns
     -------

@@ -18,11 +18,53 @@ ueejam`` does not require the book's dependencies.
 from __future__ import annotations
 
 import html
+import os
 import re
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from html.parser import HTMLParser
+from pathlib import Path
 
 import numpy as np
+
+#: The environment variable naming the directory of the benchmarks' recorded runs: the repository's
+#: ``benchmarks/results/`` (not in the wheel). The book's build (``book/_ext/bench_results.py``) and the
+#: tests (``tests/conftest.py``) set it; a caller outside them passes a record's path instead.
+BENCH_RESULTS_ENV = "UEEJAM_BENCH_RESULTS"
+
+
+@dataclass(frozen=True)
+class BenchResult(os.PathLike):
+    """A recorded benchmark run by its file name, found in ``$UEEJAM_BENCH_RESULTS`` when it is read.
+
+    A path-like (``Path(BenchResult("compile-bench.json"))``), so the package names the records the
+    book reads without knowing where the repository is: the caller says so, by
+    :data:`BENCH_RESULTS_ENV` or by passing a path of its own.
+
+    Raises
+    ------
+    ValueError
+        When read with :data:`BENCH_RESULTS_ENV` unset, naming the file and the variable.
+    """
+
+    name: str
+
+    def path(self) -> Path:
+        """The record's path: ``$UEEJAM_BENCH_RESULTS/<name>``."""
+        where = os.environ.get(BENCH_RESULTS_ENV)
+        if not where:
+            raise ValueError(
+                f"{self.name} is a benchmark record of the repository (benchmarks/results/, not in the wheel): "
+                f"pass its path, or set ${BENCH_RESULTS_ENV} to that directory"
+            )
+        return Path(where) / self.name
+
+    def __fspath__(self) -> str:
+        return str(self.path())
+
+
+#: The compile bench's record (``python -m benchmarks compile --record``), which the performance page reads.
+COMPILE_RECORD = BenchResult("compile-bench.json")
 
 
 def plain(value):
