@@ -8,13 +8,12 @@
 - **The pool is refilled as it is used.** Voila starts the pool (the class and a few
   spares) before the class. From then on it keeps ``spare_kernels`` ready: each kernel a
   page takes is replaced ``fill_delay`` s later, at the normal priority (a refill at a
-  lower one, for the kernel and its scheduler group, starved while the class kept the
-  cores busy, and the pages that needed it waited longer). Reloads, second tabs and late
-  arrivals all take kernels; before, the pool was never refilled (its replacements
-  waited four hours) and every page load after the spares waited for ever.
+  lower one would starve while the class keeps the cores busy, and so would the pages
+  that need it). Reloads, second tabs and late arrivals all take kernels, so without
+  refills every page load after the spares would wait for ever.
 - **A memory limit.** At most ``max_kernels`` kernels run (set by
-  :class:`ueejam.classroom.ServerSettings` from the machine's memory and the measured
-  size of a kernel). A page load that finds no kernel ready and no room for one gets
+  :class:`ueejam.classroom.server.ServerSettings` from the machine's memory and the
+  measured size of a kernel). A page load that finds no kernel ready and no room for one gets
   Voila's error page at once, "503: the class is full: ...", and the server's log a
   warning with the same words; a refill that finds no room is not started (it is tried
   again at each cull pass).
@@ -33,7 +32,8 @@
   kernels from jupyter_server's idle culler, but a kernel's idle clock runs from its last
   message, the end of its pre-run, which can be long before a student arrives: a kernel
   just handed to a page whose websocket is not open yet would be culled and the page
-  would wait for its widgets for ever (before this: 4 of 10 students, 29 of 30). A kernel
+  would wait for its widgets for ever (``python -m benchmarks classroom`` counts such pages
+  as errors). A kernel
   that left the pool is not culled until its page has connected, or
   ``page_connect_timeout`` (:data:`PAGE_CONNECT_S`) s have passed.
 
@@ -174,7 +174,7 @@ class ClassKernelManager(AsyncMappingKernelManager):
                     self._watch_pools()
             render_task, rendered_cache, kernel_id = await voila_get(notebook_name, *args, **kwargs)
             # safe from the culler until its page connects: a refill handed out between two cull passes
-            # was never seen in the pool by note_handed_out, and was culled under a page still loading
+            # is never seen in the pool by note_handed_out, and would be culled under a page still loading
             self._awaiting_page.setdefault(kernel_id, utcnow())
             return asyncio.ensure_future(self._recorded(kernel_id, render_task)), rendered_cache, kernel_id
 
