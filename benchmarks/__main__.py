@@ -29,7 +29,7 @@ from ueejam.classroom.server import SPARES
 from ueejam.cli import int_at_least, positive_int
 from ueejam.scenario import PAPER_CASES
 
-from .host import gauge_line
+from .host import gauge_line, with_provenance
 
 
 def _solver(args) -> int:
@@ -86,6 +86,7 @@ def _classroom(args) -> int:
     servers = SERVERS if args.server == "both" else (args.server,)
     records = [_classroom_runs(args, server) for server in servers]
     if args.record is not None:
+        records = [with_provenance(r) for r in records]  # the versions and units, in every record kept
         if args.server == "classroom":
             path = Path(args.record) if args.record else RECORDS
             save_record(records[0], path)

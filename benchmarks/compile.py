@@ -37,7 +37,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from .host import host_loop_s
+from .host import host_loop_s, with_provenance
 
 ROOT = Path(__file__).resolve().parents[1]
 #: Where ``--record`` keeps the run (the book's performance page reads it, as
@@ -375,6 +375,6 @@ def run_bench_compile(base: Path, jobs: int = 1, changes: int = 12, repeat: int 
             cone_ordering=cones,
         )
         record.parent.mkdir(parents=True, exist_ok=True)
-        record.write_text(json.dumps(data, indent=1) + "\n")
+        record.write_text(json.dumps(with_provenance(data), indent=1) + "\n")
         print(f"recorded in {record}")
     return 0

@@ -1,11 +1,48 @@
-"""The host gauge: how fast this machine was when a benchmark ran."""
+"""The host gauge: how fast this machine was when a benchmark ran; what every ``--record`` carries."""
 
 from __future__ import annotations
 
 import time
+from collections.abc import Mapping
+from typing import Any
 
-#: Rounds of the gauge's loop (10^7: about half a second on a quick day here).
+from ueejam.provenance import provenance
+
+#: Rounds of the gauge's loop (10^7; its time on this machine is every record's ``host_loop_s``).
 GAUGE_LOOP = 10_000_000
+#: Units of a benchmark record's figures by the ending of their names, the benchmarks' convention.
+UNIT_SUFFIXES = {"_s": "s", "_mb": "MB", "_gb": "GB"}
+#: Units of the figures named otherwise: the classroom bench's time statistics (median, p95, worst, n of
+#: seconds), shares, counts.
+NAMED_UNITS = {
+    **dict.fromkeys(
+        ("first", "update", "update_settled", "update_kernel", "first_page", "update_page", "connected_page")
+        + ("html_page", "first_reload", "first_arrival", "start_lag", "seen_lag"),
+        "s",
+    ),
+    **dict.fromkeys(("steal", "hit_rate", "table1_largest_difference"), "1"),
+    **dict.fromkeys(("students", "errors", "hits", "misses", "figures_reused", "figures_drawn", "reloads"), "1"),
+    **dict.fromkeys(("tabs", "kernels_left", "servers_left", "spares", "slots", "jobs", "repeat", "invalid"), "1"),
+    "cpu_per_student": "CPU-s per student-minute",
+    "minutes": "min",
+}
+
+
+def record_units(record: Mapping[str, Any]) -> dict[str, str | None]:
+    """The unit of each figure of a benchmark record (None for labels, dates and parts of their own)."""
+    out: dict[str, str | None] = {}
+    for key in record:
+        unit = NAMED_UNITS.get(key)
+        for suffix, by_suffix in UNIT_SUFFIXES.items():
+            if unit is None and key.endswith(suffix):
+                unit = by_suffix
+        out[key] = unit
+    return out
+
+
+def with_provenance(record: Mapping[str, Any]) -> dict[str, Any]:
+    """``record`` with :func:`ueejam.provenance.provenance`: the versions of ueejam and the solvers, and its units."""
+    return {**record, **provenance(record_units(record))}
 
 
 def host_loop_s(n: int = GAUGE_LOOP) -> float:

@@ -58,3 +58,27 @@ def test_versions_name_the_package_and_the_solvers():
 )
 def test_column_units(column, unit):
     assert column_units([column]) == {column: unit}
+
+
+def test_a_benchmark_record_carries_the_versions_and_its_units():
+    from benchmarks.host import record_units, with_provenance
+
+    record = {"host_loop_s": [0.5], "kernel_rss_mb": 250.0, "pss_gb": 2.0, "first": {"p95": 3.0}, "steal": 0.01}
+    record |= {"cpu_per_student": 1.2, "students": 30, "machine": "x86_64", "date": "2026-12-22"}
+    kept = with_provenance(record)
+    assert {k: kept[k] for k in record} == record and kept["versions"] == versions()
+    assert (
+        kept["units"]
+        == record_units(record)
+        == {
+            "host_loop_s": "s",
+            "kernel_rss_mb": "MB",
+            "pss_gb": "GB",
+            "first": "s",
+            "steal": "1",
+            "cpu_per_student": "CPU-s per student-minute",
+            "students": "1",
+            "machine": None,
+            "date": None,
+        }
+    )

@@ -1,10 +1,10 @@
 """Serving the explorer to a class from one machine: Voila, a pool of kernels, one shared cache.
 
-``python -m ueejam classroom`` runs :func:`serve`: Voila on :data:`NOTEBOOK` (``explorer-app.ipynb``,
-package data of ``ueejam.classroom``) with a pool of pre-started ("preheated") kernels, each of which has already run the
-notebook, so a student's page shows the first figure as soon as it loads. Every kernel
-finds the class's directory in :data:`ENV_DIR` and shares through it (see
-:class:`Classroom`):
+``python -m ueejam classroom`` runs :func:`serve`: Voila on :data:`NOTEBOOK`
+(``explorer-app.ipynb``, package data of ``ueejam.classroom``) with a pool of pre-started
+("preheated") kernels, each of which has already run the notebook, so a student's page
+shows the first figure as soon as it loads. Every kernel finds the class's directory in
+:data:`ENV_DIR` and shares through it (see :class:`Classroom`):
 
 - the results: the first student to ask for a setting solves it, everyone after them
   loads it (:class:`ClassResults`);
