@@ -27,7 +27,7 @@ def test_the_summary_units_are_those_of_the_labels():
 
 
 def test_every_setting_has_a_unit():
-    assert set(SCENARIO_UNITS) == {f.name for f in dataclasses.fields(ueejam.Scenario)}
+    assert set(SCENARIO_UNITS) == set(ueejam.scenario.setting_names())
     assert set(OPTION_UNITS) == {f.name for f in dataclasses.fields(ueejam.SolveOptions)}
 
 

@@ -13,7 +13,6 @@ The benchmarks (solver, explorer, robust, channel, classroom) are ``python -m be
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import itertools
 import os
 import sys
@@ -30,7 +29,7 @@ from .algorithms import ALGORITHMS, Solution
 from .cache import CACHE_ENV, resolve_cache, solve
 from .model import SUMMARY_LABELS
 from .options import NAMED_STARTS, STRATEGIES, SolveOptions, option_names, solve_options
-from .scenario import PAPER_CASES, Scenario, paper_case
+from .scenario import PAPER_CASES, Scenario, paper_case, setting_names
 from .solution_file import write_solution
 from .sweeps import SweepResult, run_note, sweep, write_sweep
 
@@ -86,7 +85,7 @@ def split_settings(settings: list[str]) -> tuple[dict[str, Any], dict[str, Any]]
     ``start`` is both: a point (``start=[-500, 0]``) is the scenario's start, a name (``start=straight``)
     the option; ``scenario.NAME=`` and ``options.NAME=`` say which.
     """
-    fields = [f.name for f in dataclasses.fields(Scenario)]
+    fields = setting_names()  # the scenario's fields and its parts' shortcuts (v_max, c1, P_m, ...)
     scenario, options = {}, {}
     for text in settings:
         name, value = parse_setting(text)

@@ -29,7 +29,8 @@ SUMMARY_UNITS = {
     "delta_k_j": "J",
     "max_residual": "1",
 }
-#: Units of the fields of :class:`ueejam.Scenario` (SI; "" for names, "1" for pure numbers).
+#: Units of the settings of :class:`ueejam.Scenario`, its fields and its parts' shortcuts (SI; "" for names,
+#: "1" for pure numbers; :func:`ueejam.scenario.setting_names`).
 SCENARIO_UNITS = {
     "T": "s",
     "dt": "s",
@@ -56,6 +57,8 @@ SCENARIO_UNITS = {
     "jammer_radius": "m",
     "channel": "",
     "aircraft": "",
+    "constraints": "m",
+    "free_end_velocities": "",
     "P0": "W",
     "Pi": "W",
     "U_tip": "m/s",
