@@ -577,9 +577,28 @@ def _build_starts(p: _Problem) -> tuple[list[_Start], bool]:
             starts.append(_named_start(first, name))
         except (ValueError, SolverError) as exc:  # this start does not exist here; say why if none does
             reasons.append(str(exc))
+    if p.design.constraints:  # the design without the extra constraints, repaired: often the best start
+        try:
+            starts.append(_unconstrained_start(p))
+        except (ValueError, SolverError) as exc:
+            reasons.append(str(exc))
     if not starts:
         raise ValueError("no starting point exists for this scenario: " + "; ".join(reasons))
     return starts, True
+
+
+def _unconstrained_start(p: _Problem) -> _Start:
+    """The design of the same objective without the extra constraints, repaired to respect them (a given start).
+
+    SCA only climbs from where it starts, and an extra constraint such as a no-fly zone can
+    leave the named starts on its poor side; the design without it, pushed out of it, is
+    near the best design that respects it whenever the constraint costs little.
+    """
+    free = p.scenario.replace(constraints=())
+    sol = solve_with(free, p.objective, p.options.replace(start="auto", guarantee=False), builder=p.builder)
+    label = "the design without the extra constraints"
+    traj = respect_constraints(p.design, Trajectory(sol.q, sol.v, sol.a, label))
+    return _Start(check_feasible(p.design, traj, f"the start {label}"), given=True)
 
 
 def _named_start(first: Scenario, name: str) -> _Start:
@@ -587,7 +606,9 @@ def _named_start(first: Scenario, name: str) -> _Start:
 
     The label becomes ``Solution.start``, so a solution's start is accepted back as ``start=``.
     """
-    traj = respect_constraints(first, dataclasses.replace(NAMED_STARTS[name](first), label=name))
+    # built without the extra constraints, then repaired to respect them (ueejam.initial.respect_constraints)
+    free = first.replace(constraints=()) if first.constraints else first
+    traj = respect_constraints(first, dataclasses.replace(NAMED_STARTS[name](free), label=name))
     return _Start(traj, given=False)
 
 

@@ -90,6 +90,7 @@ def respect_constraints(scenario: Scenario, traj: Trajectory) -> Trajectory:
     """
     if not scenario.constraints:
         return traj
+    free = scenario.replace(constraints=())  # track keeps (1)-(7); the constraints are checked here
     q = traj.q
     for attempt in range(REPAIR_ATTEMPTS):
         scale = 2.0**attempt
@@ -100,7 +101,7 @@ def respect_constraints(scenario: Scenario, traj: Trajectory) -> Trajectory:
         for r in refs:  # each constraint pushes the positions it needs moved
             if r is not None:
                 ref = r
-        fixed = track(scenario, ref, label=traj.label)
+        fixed = track(free, ref, label=traj.label)
         if max(c.residual(scenario, fixed.q) for c in scenario.constraints) <= FEASIBILITY_TOL:
             return fixed
         q = fixed.q
