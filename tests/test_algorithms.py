@@ -218,7 +218,7 @@ def _set_to_expansion_point(sp, t: ueejam.Trajectory) -> None:
     tau = np.linalg.norm(t.v, axis=1) / SPEED_UNIT
     var["tau"].value = tau
     (w,) = [x for x in sp.problem.variables() if x.name() == "w"]
-    w.value = (1 + np.sum(t.a**2, axis=1) / s.g**2) / tau
+    w.value = (1 + np.sum(t.a**2, axis=1) / s.aircraft.g**2) / tau
     for x in sp.problem.variables():
         if x.name() == "V^l[1]":  # the tangent of ||v[1]||^2 in Delta_K (mass > 0, free v[1])
             x.value = np.sum(t.v[0] ** 2) / SPEED_UNIT**2

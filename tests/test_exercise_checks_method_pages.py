@@ -276,7 +276,7 @@ def test_sm_checks():
         ns,
         "speeds = np.linspace(s.v_min, s.v_max, 2000)",
         "v_star = v_power =",
-        "v_range = (s.c2 / s.c1) ** 0.25",
+        "v_range = (s.aircraft.c2 / s.aircraft.c1) ** 0.25",
         "by_dt = {}",
         "s4 = ueejam.paper_case(exercise_case)\nsinr4",
     )

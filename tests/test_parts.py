@@ -33,11 +33,10 @@ def test_a_scenario_is_made_of_parts_and_the_names_are_shortcuts():
     )  # fmt: skip
     assert parts == names and hash(parts) == hash(names)
     assert ueejam.Scenario.from_dict(parts.to_dict()) == parts
-    assert parts.v_min == 0.0 and parts.aircraft.v_max == 30.0 and parts.v0 == 4.03  # shortcuts read the part
+    assert parts.v_min == 0.0 and parts.aircraft.v_max == 30.0 and parts.aircraft.hover_induced_velocity == 4.03
     fixed = ueejam.Scenario()
     assert not hasattr(fixed.aircraft, "blade_profile_power")  # a fixed-wing scenario holds no rotary-wing field
-    with pytest.raises(AttributeError, match="P0 is not a field of the scenario's fixed-wing aircraft"):
-        getattr(fixed, "P0")  # noqa: B009 (the attribute access is what is tested)
+    assert not hasattr(fixed, "c1") and not hasattr(fixed, "rho")  # an aircraft's field is the aircraft's
     with pytest.raises(ValueError, match=r"c1 is a field of the fixed-wing aircraft, not of 'rotary-wing'"):
         ueejam.Scenario(aircraft="rotary-wing", c1=1e-3)
     with pytest.raises(ValueError, match=r"unknown scenario field\(s\) speed"):

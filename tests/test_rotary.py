@@ -21,8 +21,20 @@ def short() -> ueejam.Scenario:
 def zeng_power(s, V):
     """The printed formula, with the subtraction as written (an independent transcription)."""
     V = np.asarray(V, dtype=float)
-    induced = np.sqrt(np.sqrt(1 + V**4 / (4 * s.v0**4)) - V**2 / (2 * s.v0**2))
-    return s.P0 * (1 + 3 * V**2 / s.U_tip**2) + s.Pi * induced + 0.5 * s.d0 * s.rho * s.solidity * s.rotor_area * V**3
+    induced = np.sqrt(
+        np.sqrt(1 + V**4 / (4 * s.aircraft.hover_induced_velocity**4))
+        - V**2 / (2 * s.aircraft.hover_induced_velocity**2)
+    )
+    return (
+        s.aircraft.blade_profile_power * (1 + 3 * V**2 / s.aircraft.tip_speed**2)
+        + s.aircraft.induced_hover_power * induced
+        + 0.5
+        * s.aircraft.fuselage_drag_ratio
+        * s.aircraft.air_density
+        * s.aircraft.rotor_solidity
+        * s.aircraft.rotor_area
+        * V**3
+    )
 
 
 # ----------------------------------------------------------------- the scenario
@@ -58,7 +70,9 @@ def test_bad_rotary_input_names_the_field(fields, message):
 def test_power_is_the_printed_formula_and_hover_power_is_p0_plus_pi(short):
     V = np.linspace(0.0, 60.0, 121)
     np.testing.assert_allclose(short.aircraft.level_power(V), zeng_power(short, V), rtol=1e-12)
-    assert short.aircraft.level_power(0.0) == pytest.approx(short.P0 + short.Pi, rel=1e-15)
+    assert short.aircraft.level_power(0.0) == pytest.approx(
+        short.aircraft.blade_profile_power + short.aircraft.induced_hover_power, rel=1e-15
+    )
     v = np.column_stack([V, np.zeros_like(V)])
     np.testing.assert_allclose(model.propulsion_power(short, v, np.ones_like(v)), zeng_power(short, V), rtol=1e-12)
 
@@ -66,11 +80,18 @@ def test_power_is_the_printed_formula_and_hover_power_is_p0_plus_pi(short):
 def test_default_parameters_follow_from_zeng_xu_zhangs_primitives():
     s = ueejam.Scenario(aircraft="rotary-wing")
     W, R, Omega, delta, k = 20.0, 0.4, 300.0, 0.012, 0.1  # their weight, rotor radius, blade speed, ...
-    assert s.P0 == pytest.approx(delta / 8 * s.rho * s.solidity * s.rotor_area * Omega**3 * R**3, abs=0.01)
-    assert s.Pi == pytest.approx((1 + k) * W**1.5 / np.sqrt(2 * s.rho * s.rotor_area), abs=0.01)
-    assert s.v0 == pytest.approx(np.sqrt(W / (2 * s.rho * s.rotor_area)), abs=0.005)
-    assert s.U_tip == pytest.approx(Omega * R)
-    assert s.rotor_area == pytest.approx(np.pi * R**2, abs=5e-4)
+    assert s.aircraft.blade_profile_power == pytest.approx(
+        delta / 8 * s.aircraft.air_density * s.aircraft.rotor_solidity * s.aircraft.rotor_area * Omega**3 * R**3,
+        abs=0.01,
+    )
+    assert s.aircraft.induced_hover_power == pytest.approx(
+        (1 + k) * W**1.5 / np.sqrt(2 * s.aircraft.air_density * s.aircraft.rotor_area), abs=0.01
+    )
+    assert s.aircraft.hover_induced_velocity == pytest.approx(
+        np.sqrt(W / (2 * s.aircraft.air_density * s.aircraft.rotor_area)), abs=0.005
+    )
+    assert s.aircraft.tip_speed == pytest.approx(Omega * R)
+    assert s.aircraft.rotor_area == pytest.approx(np.pi * R**2, abs=5e-4)
 
 
 def test_max_endurance_and_max_range_speeds_minimise_power_and_energy_per_metre(short):
@@ -86,7 +107,9 @@ def test_evaluate_accepts_hovering_for_rotary_wing_only(short):
     q = np.tile(np.array(short.source), (N, 1))
     zero = np.zeros((N, 2))
     m = ueejam.evaluate(short, q, zero, zero)
-    assert m.energy_j == pytest.approx(short.T * (short.P0 + short.Pi), rel=1e-12)
+    assert m.energy_j == pytest.approx(
+        short.T * (short.aircraft.blade_profile_power + short.aircraft.induced_hover_power), rel=1e-12
+    )
     assert m.residuals["eq7"] == 0.0
     with pytest.raises(ValueError, match="v must be nonzero in every slot"):
         ueejam.evaluate(short.replace(aircraft="fixed-wing", v_min=3.0), q, zero, zero)
@@ -131,7 +154,7 @@ def test_slack_bound_is_below_the_function_over_a_grid_of_speeds():
 
 def test_slack_bound_makes_the_induced_power_an_upper_bound(short):
     """Any y allowed by 1/y^2 <= bound has y >= y(V): Pi y over-estimates the induced power."""
-    v0 = short.v0
+    v0 = short.aircraft.hover_induced_velocity
     for V_f in (0.0, 7.0, 25.0):
         y_f, v_f = induced_slack(V_f, v0), np.array([[V_f, 0.0]])
         for V in np.linspace(0.0, 40.0, 41):
@@ -153,7 +176,7 @@ def test_subproblem_energy_bounds_the_true_energy_and_is_tight_at_the_point(shor
     assert sol.objective >= -1e-6  # the expansion point is feasible with F = 0
     assert sol.denominator >= model.energy(short, sol.v, sol.a) * (1 - 1e-6)  # E~ >= E_UAV
     # at the expansion point, the bound's power equals the true power
-    y_f = induced_slack(np.linalg.norm(start.v, axis=1), short.v0)
+    y_f = induced_slack(np.linalg.norm(start.v, axis=1), short.aircraft.hover_induced_velocity)
     sp.variables["v"].value = start.v / subproblem.SPEED_UNIT
     sp.variables["y"].value = y_f
     assert float(sp.denominator.value) == pytest.approx(model.energy(short, start.v, start.a), rel=1e-9)
@@ -255,10 +278,9 @@ def test_rotary_wing_chapter(executed):
 
     nb, _ = executed("rotary-wing")
     g = glued(nb)
-    for name in ("P0", "Pi", "v0", "U_tip"):  # Zeng, Xu and Zhang's values follow from their primitives
-        assert g[f"rw_derived_{name}"] == pytest.approx(
-            getattr(ueejam.Scenario(aircraft="rotary-wing"), name), abs=0.01
-        )
+    for name in ("blade_profile_power", "induced_hover_power", "hover_induced_velocity", "tip_speed"):
+        # Zeng, Xu and Zhang's values follow from their primitives
+        assert g[f"rw_derived_{name}"] == pytest.approx(getattr(ueejam.RotaryWing(), name), abs=0.01)
     assert 10.0 < g["rw_v_me"] < g["rw_v_mr"] < 20.0  # the two speeds, computed on the page
     assert g["rw_hover_power"] == pytest.approx(79.86 + 88.63)
     # the slack: exact at y(V), its tangent below the large side, the induced power bounded above

@@ -147,6 +147,14 @@ class FixedWing(_Limits):
         acc_sq = np.sum(np.asarray(a) ** 2, axis=1)
         return self.c1 * speed**3 + self.c2 / speed * (1 + acc_sq / self.g**2)
 
+    #: The power of level flight, as a legend writes it.
+    power_label = r"$c_1V^3 + c_2/V$"
+
+    def power_terms(self, V) -> dict[str, np.ndarray]:
+        """The terms of :meth:`level_power` by name, for the figures (W)."""
+        V = np.asarray(V, dtype=float)
+        return {r"parasitic $c_1V^3$": self.c1 * V**3, r"induced $c_2/V$": self.c2 / V}
+
     def level_power(self, V) -> np.ndarray:
         """c1 V^3 + c2 / V: level, unaccelerated flight at speed V (W)."""
         V = np.asarray(V, dtype=float)
@@ -282,6 +290,18 @@ class RotaryWing(_Limits):
     def parasitic_coefficient(self) -> float:
         """1/2 d0 rho s A of the parasitic power 1/2 d0 rho s A V^3 (kg/m)."""
         return 0.5 * self.fuselage_drag_ratio * self.air_density * self.rotor_solidity * self.rotor_area
+
+    #: The power of level flight, as a legend writes it.
+    power_label = r"$P(V)$"
+
+    def power_terms(self, V) -> dict[str, np.ndarray]:
+        """The blade-profile, induced and parasitic terms of :meth:`level_power`, for the figures (W)."""
+        V = np.asarray(V, dtype=float)
+        return {
+            "blade profile": self.blade_profile_power * (1 + 3 * V**2 / self.tip_speed**2),
+            "induced": self.induced_hover_power * induced_slack(V, self.hover_induced_velocity),
+            "parasitic": self.parasitic_coefficient * V**3,
+        }
 
     def level_power(self, V) -> np.ndarray:
         """P(V) of level flight at speed V (W), hovering included (V = 0)."""

@@ -91,6 +91,18 @@ class Aircraft(Part, Protocol):
         """Power of level, unaccelerated flight at speeds V (W)."""
         ...
 
+    def power_terms(self, V) -> dict[str, np.ndarray]:
+        """The terms of the level-flight power by name, for the figures (W)."""
+        ...
+
+    def turn_power(self, V, radius) -> np.ndarray:
+        """Power of a level turn at speed V on radius r (W), for the circular starts."""
+        ...
+
+    def turn_speed(self, radius) -> np.ndarray:
+        """The speed of least turn power on radius r within the limits (m/s)."""
+        ...
+
     def max_endurance_speed(self) -> float:
         """The speed of least power in [v_min, v_max] (m/s)."""
         ...

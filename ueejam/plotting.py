@@ -232,7 +232,7 @@ def _ax(ax=None, aspect: float = 0.62, share: float = 1.0):
 
 
 def plot_nodes(scenario: Scenario, ax=None, legend: bool = True):
-    """The ground nodes seen from above: source s, jammers, start and end points."""
+    """The ground nodes seen from above: source s, jammers, start and end points, and any extra constraint."""
     ax = _ax(ax)
     s = scenario
     ax.plot(*s.source, marker="^", ms=11, color="black", ls="none", label="source $s$", zorder=5)
@@ -249,6 +249,8 @@ def plot_nodes(scenario: Scenario, ax=None, legend: bool = True):
                 )
     ax.plot(*s.start, marker="o", ms=8, color="tab:gray", ls="none", label="start", zorder=5)
     ax.plot(*s.end, marker="s", ms=8, color="tab:gray", ls="none", label="end", zorder=5)
+    for extra in s.constraints:  # each extra constraint draws itself (a no-fly zone: a hatched disk)
+        extra.draw(ax)
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_aspect("equal", adjustable="datalim")
@@ -409,14 +411,15 @@ def plot_rate_map(scenario: Scenario, ax=None, extent: Sequence[float] = (-700, 
 
 
 def plot_power_curve(scenario: Scenario, ax=None, speeds: np.ndarray | None = None):
-    """Propulsion power c1 V^3 + c2 / V of level flight against speed, with its minimum marked."""
+    """Propulsion power of level flight against speed (fixed-wing c1 V^3 + c2 / V), its terms, its minimum marked."""
     ax = _ax(ax, aspect=0.6)
     V = np.linspace(scenario.v_min, scenario.v_max, 400) if speeds is None else np.asarray(speeds)
     v = np.column_stack([V, np.zeros_like(V)])
     P = model.propulsion_power(scenario, v, np.zeros_like(v))
-    ax.plot(V, P, color="black", label=r"$c_1V^3 + c_2/V$")
-    ax.plot(V, scenario.c1 * V**3, ls="--", color="tab:orange", label=r"parasitic $c_1V^3$")
-    ax.plot(V, scenario.c2 / V, ls=":", color="tab:blue", label=r"induced $c_2/V$")
+    ax.plot(V, P, color="black", label=scenario.aircraft.power_label)
+    styles = (("--", "tab:orange"), (":", "tab:blue"), ("-.", "tab:green"))
+    for (label, term), (ls, color) in zip(scenario.aircraft.power_terms(V).items(), styles, strict=False):
+        ax.plot(V, term, ls=ls, color=color, label=label)
     k = int(np.argmin(P))
     ax.plot(V[k], P[k], "o", color="tab:red", label=f"minimum {P[k]:.0f} W at {V[k]:.1f} m/s")
     ax.set_ylim(0, min(P.max(), 8 * P[k]))

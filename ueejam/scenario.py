@@ -30,7 +30,7 @@ import numpy as np
 
 from . import fields
 from .aircraft import FLAT_NAMES as AIRCRAFT_FIELDS
-from .aircraft import FixedWing, RotaryWing, aircraft_from, field_names
+from .aircraft import FixedWing, RotaryWing, aircraft_from
 from .channel import AlHourani, FreeSpace, channel_from
 from .constraints import NoFlyZone, constraint_from
 from .jammers import DEFAULT_POWER, Jammers
@@ -251,19 +251,6 @@ class Scenario:
     def mass(self) -> float:
         """The aircraft's mass J of Delta_K in eq. (9) (kg)."""
         return self.aircraft.mass
-
-    def __getattr__(self, name: str) -> Any:
-        """An aircraft field by its flat name (``s.c1``, ``s.v0``): the shortcut files and notebooks use.
-
-        The field belongs to the aircraft (``s.aircraft.c1``); AttributeError names the aircraft that has it.
-        """
-        if name.startswith("__") or name not in AIRCRAFT_FIELDS:
-            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
-        air = self.__dict__.get("aircraft")
-        fields_of = field_names(type(air)) if air is not None else {}
-        if name not in fields_of:
-            raise AttributeError(f"{name} is not a field of the scenario's {getattr(air, 'name', '')} aircraft")
-        return getattr(air, fields_of[name])
 
     # the jammers' data as arrays
     @property

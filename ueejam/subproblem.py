@@ -98,8 +98,8 @@ def solve_problem(problem: cp.Problem, what: str, **options) -> float:
     except cp.error.SolverError as exc:
         raise SolverError(f"{SOLVER_NAME} failed on {what}: {exc}", "solver_error") from exc
     finally:
-        # cvxpy keeps the last Clarabel solver (its factorisation: about 17 MB at N = 400, M = 3) for a warm
-        # start, which warm_start=False never uses; a compiled problem kept for reuse should not hold it
+        # cvxpy keeps the last Clarabel solver (its factorisation) for a warm start, which warm_start=False
+        # never uses; a compiled problem kept for reuse should not hold it
         getattr(problem, "_solver_cache", {}).clear()
     SOLVE_COUNTER.solves += 1
     SOLVE_COUNTER.solver_time += float(problem.solver_stats.solve_time or 0.0)
@@ -434,10 +434,9 @@ def shape_key(scenario: Scenario, objective, bound_height: bool) -> tuple:
 
 
 #: Compiled subproblems kept per process, least recently used dropped first (each thread has its own,
-#: see :class:`ueejam.dpp.CompiledCache`). Each holds its parameter tensor and cvxpy's compiled data:
-#: about 5 MB of resident memory for the largest, Table I's case 4 at N = 400 and M = 3 (measured by
-#: ``python -m benchmarks compile``), so the 16 stay below 100 MB, and the tracking QPs of
-#: :mod:`ueejam.initial` (16 more, of the kinematics alone) below that again.
+#: see :class:`ueejam.dpp.CompiledCache`). Each holds its parameter tensor and cvxpy's compiled data;
+#: ``python -m benchmarks compile`` measures the resident memory of the largest (Table I's case 4), which
+#: bounds the 16, and the tracking QPs of :mod:`ueejam.initial` (16 more, of the kinematics alone) need less.
 COMPILED_CACHE_SIZE = 16
 #: The compiled subproblems of :func:`compiled`.
 COMPILED = CompiledCache(COMPILED_CACHE_SIZE)

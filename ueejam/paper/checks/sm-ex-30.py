@@ -10,7 +10,7 @@ test = {
                 {
                     "code": """>>> import numpy as np
 >>> _speeds = np.linspace(s.v_min, s.v_max, 20001)
->>> bool(abs(float(v_star) - _speeds[np.argmin(s.c1 * _speeds**3 + s.c2 / _speeds)]) < 0.01)
+>>> bool(abs(float(v_star) - _speeds[np.argmin(s.aircraft.c1 * _speeds**3 + s.aircraft.c2 / _speeds)]) < 0.01)
 True""",
                     "hidden": False,
                     "locked": False,
@@ -20,7 +20,7 @@ True""",
                     ),
                 },
                 {
-                    "code": """>>> bool(abs(float(v_star) / (s.c2 / (3 * s.c1)) ** 0.25 - 1) < 1e-6)
+                    "code": """>>> bool(abs(float(v_star) / (s.aircraft.c2 / (3 * s.aircraft.c1)) ** 0.25 - 1) < 1e-6)
 True""",
                     "hidden": True,
                     "locked": False,

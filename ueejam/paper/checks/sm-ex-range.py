@@ -10,7 +10,7 @@ test = {
                 {
                     "code": """>>> import numpy as np
 >>> _speeds = np.linspace(s.v_min, s.v_max, 20001)
->>> bool(abs(float(v_range) - _speeds[np.argmin(s.c1 * _speeds**2 + s.c2 / _speeds**2)]) < 0.01)
+>>> bool(abs(float(v_range) - _speeds[np.argmin(s.aircraft.c1 * _speeds**2 + s.aircraft.c2 / _speeds**2)]) < 0.01)
 True""",
                     "hidden": False,
                     "locked": False,
@@ -20,7 +20,7 @@ True""",
                     ),
                 },
                 {
-                    "code": """>>> bool(abs(float(v_range) / (s.c2 / s.c1) ** 0.25 - 1) < 1e-6)
+                    "code": """>>> bool(abs(float(v_range) / (s.aircraft.c2 / s.aircraft.c1) ** 0.25 - 1) < 1e-6)
 True""",
                     "hidden": True,
                     "locked": False,
