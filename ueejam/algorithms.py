@@ -299,7 +299,7 @@ def _sca(
             sol = sp.solve(**options.clarabel)
             lams, Fs, solver_time = [], [], sol.solve_time
             bound = sol.numerator if step.kind == "throughput" else -sol.denominator
-        old = _objective_of(design, step, traj)
+        old = _objective_of(design, step, traj) if step is not objective else current
         traj = Trajectory(sol.q, sol.v, sol.a)
         new = _objective_of(design, objective, traj)
         history.append(
