@@ -27,7 +27,10 @@ def _timed(scenario):
 
 
 def compare(case: int, channel: str, free=None) -> dict:
-    """The Max-EE design for ``channel`` against the free-space design, both evaluated under ``channel``."""
+    """The Max-EE design for ``channel`` against the free-space design, both evaluated under ``channel``.
+
+    The EEs are Table I's (``table1_*``: the objective (24), 1/dt times the physical EE).
+    """
     free = free or solve(paper_case(case), "max-ee")
     s = paper_case(case, channel=channel)
     sol = design_max_ee(s, free)
@@ -35,8 +38,8 @@ def compare(case: int, channel: str, free=None) -> dict:
     return dict(
         case=case,
         channel=channel,
-        ee_channel=sol.metrics.table1_energy_efficiency,
-        ee_free_under_channel=under.table1_energy_efficiency,
+        table1_ee_channel=sol.metrics.table1_energy_efficiency,
+        table1_ee_free_under_channel=under.table1_energy_efficiency,
         feasible=max(sol.metrics.max_residual, under.max_residual) <= 1e-6,
     )
 
@@ -51,7 +54,7 @@ def run_bench_channel(case: int = 4, channel: str = DEFAULT_CHANNEL, every: bool
     free, t_free = _timed(paper_case(case))
     los, t_los = _timed(paper_case(case, channel=channel))
     print(f"Table I case {case} (N = {los.scenario.N}, M = {los.scenario.M}), Max EE with its defaults, no cache\n")
-    print(f"{'channel':<24} {'wall (s)':>9} {'solves':>7} {'solver (s)':>11} {'EE (kbit/J)':>12} {'converged':>10}")
+    print(f"{'channel':<24} {'wall (s)':>9} {'solves':>7} {'solver (s)':>11} {'Table I EE':>12} {'converged':>10}")
     for name, sol, wall in ((FREE_SPACE, free, t_free), (channel, los, t_los)):
         print(
             f"{name:<24} {wall:>9.1f} {sol.total_solves:>7} {sol.total_solver_time:>11.1f} "
@@ -66,10 +69,10 @@ def run_bench_channel(case: int = 4, channel: str = DEFAULT_CHANNEL, every: bool
             free_k = free if k == case else solve(paper_case(k), "max-ee")
             for name in (c for c in CHANNELS if c != FREE_SPACE):
                 r = compare(k, name, free_k)
-                good = r["ee_channel"] >= r["ee_free_under_channel"] and r["feasible"]
+                good = r["table1_ee_channel"] >= r["table1_ee_free_under_channel"] and r["feasible"]
                 ok = ok and good
                 print(
-                    f"{k:>4} {name:<24} {r['ee_channel']:>18.4f} {r['ee_free_under_channel']:>22.4f} "
+                    f"{k:>4} {name:<24} {r['table1_ee_channel']:>18.4f} {r['table1_ee_free_under_channel']:>22.4f} "
                     f"{r['feasible']!s:>9}" + ("" if good else "  <- below the free-space design"),
                     flush=True,
                 )
