@@ -194,7 +194,7 @@ def test_split_values_keeps_lists_whole():
 
 
 def test_a_design_returned_unchanged_says_so_instead_of_a_time():
-    sol = ueejam.solve(ueejam.Scenario(T=20.0, dt=2.0), "max-throughput")
+    sol = ueejam.solve(ueejam.Scenario(T=20.0, dt=2.0), "max-throughput", cache=False)  # solved here, not loaded
     assert run_summary(sol, 1.25).startswith("solved in 1.2 s, ") and f"{sol.solves} convex solves" in run_summary(
         sol, 1.25
     )

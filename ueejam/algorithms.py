@@ -370,7 +370,7 @@ def resample(traj: Trajectory, old: Scenario, new: Scenario) -> Trajectory:
 
     The path is kept and re-timed: position at fraction t/T of the old flight becomes
     the position at the same fraction of the new one, interpolated linearly at the new
-    slot ends. :func:`ueejam.initial.track` then makes it exactly feasible for the new
+    slot ends. :func:`ueejam.track` then makes it exactly feasible for the new
     kinematics (slot length, flight time, limits). Used for coarse-to-fine solving
     and to warm-start after the flight time changes.
     """

@@ -86,7 +86,7 @@ class FreeSpace:
 class AlHourani:
     """Al-Hourani et al.'s probabilistic LoS/NLoS channel in one environment, with the mean gain.
 
-    ``environment`` is one of :data:`AL_HOURANI_ENVIRONMENTS` ("suburban", "urban",
+    ``environment`` is one of :data:`ueejam.channel.AL_HOURANI_ENVIRONMENTS` ("suburban", "urban",
     "dense-urban", "highrise"), which gives the S-curve (a, b) and the mean excess losses (dB).
     """
 

@@ -76,7 +76,7 @@ class NoFlyZone:
         """Positions near q out of the disk (every slot within r + margin pushed out radially to it), or None.
 
         None when q already keeps ``margin`` (times ``scale``) outside. The result is a reference for
-        :func:`ueejam.initial.track`, which makes it a feasible trajectory.
+        :func:`ueejam.track`, which makes it a feasible trajectory.
         """
         q = np.asarray(q, dtype=float)
         reach = self.radius + self.margin * scale

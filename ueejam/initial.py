@@ -12,11 +12,11 @@ scenario exactly (to solver precision), or raises ValueError saying why it canno
   energy-efficient circular flight, :func:`best_circle`, with the jammers.
 - :func:`~ueejam.hover`: rush to the point of highest rate, circle it at v_min, rush to the end
   (what Max Throughput converges to).
-- :func:`hover_source` and :func:`hover_best` (a UAV that hovers, rotary-wing with v_min = 0):
+- :func:`ueejam.hover_source` and :func:`ueejam.hover_best` (a UAV that hovers, rotary-wing with v_min = 0):
   fly to a point, stop, hover, fly on to the end (:func:`hover_path`); and
   :func:`best_straight`, the straight line with a hover at its point nearest the source at the
   best speed: the closed-form references of a flight with no jammers.
-- :func:`~ueejam.initial.track`: the nearest feasible trajectory to any reference path (a convex
+- :func:`~ueejam.track`: the nearest feasible trajectory to any reference path (a convex
   quadratic program); the others use it when the closed form does not apply.
 - :func:`~ueejam.default_start`: the straight line where it is feasible, else over the source.
 """
@@ -80,7 +80,7 @@ def respect_constraints(scenario: Scenario, traj: Trajectory) -> Trajectory:
     """``traj`` made to satisfy the scenario's extra constraints (:mod:`ueejam.constraints`) as a start.
 
     Each constraint that ``traj`` comes too near (or violates) gives reference positions out
-    of it (its ``repair``); :func:`track` makes them a feasible trajectory, the margin doubled
+    of it (its ``repair``); :func:`ueejam.track` makes them a feasible trajectory, the margin doubled
     until the tracked one satisfies every constraint. Unchanged without extra constraints.
 
     Raises
@@ -112,7 +112,7 @@ def straight_line(scenario: Scenario) -> Trajectory:
     """Fly from start to end at the constant velocity (end - start) / T.
 
     With fixed boundary velocities the constant velocity does not fit, and the nearest
-    feasible trajectory to the line is found with :func:`~ueejam.initial.track`.
+    feasible trajectory to the line is found with :func:`~ueejam.track`.
 
     Raises
     ------
@@ -185,7 +185,7 @@ def track(scenario: Scenario, q_ref: np.ndarray, v_ref: np.ndarray | None = None
 
 @dataclass(frozen=True, eq=False)
 class _TrackingQP:
-    """The tracking QP of :func:`track` with its reference path (and directions) as cvxpy Parameters."""
+    """The tracking QP of :func:`ueejam.track` with its reference path (and directions) as cvxpy Parameters."""
 
     problem: cp.Problem
     q: cp.Variable
@@ -251,7 +251,7 @@ def over_source(scenario: Scenario, cruise_speed: float = 30.0, turn_margin: flo
     flown at one constant speed near ``cruise_speed`` (30 m/s is the speed of minimum
     propulsion power for the paper's c1, c2). The circle's radius keeps the centripetal
     acceleration at ``turn_margin * a_max``. The path is then made exactly feasible
-    with :func:`~ueejam.initial.track`.
+    with :func:`~ueejam.track`.
 
     Raises
     ------
@@ -514,7 +514,7 @@ def loiter(
     [1.1 v_min, 0.9 v_max] does, the loiter speed gives way, the legs flown at the
     speed of most metres per joule, (c2 / c1)^(1/4)); the reference with the best
     ``objective`` ("ee" or "throughput", from :func:`ueejam.evaluate`) is kept and made
-    exactly feasible with :func:`~ueejam.initial.track`.
+    exactly feasible with :func:`~ueejam.track`.
 
     ``circle`` defaults to :func:`~ueejam.initial.source_circle`, the best circle round the source with
     the start and end outside it: Zeng & Zhang's energy-efficient circular flight (IEEE
@@ -690,7 +690,7 @@ def hover_path(scenario: Scenario, point, speed: float, label: str = "hover", br
 
     The first leg cruises at ``speed`` and brakes at ``brake`` (default 0.9 a_max) to a stop
     over ``point``; the UAV hovers (v = 0) until the second leg, the first flown backwards
-    from the end, takes it there at time T. Made exactly feasible with :func:`~ueejam.initial.track`.
+    from the end, takes it there at time T. Made exactly feasible with :func:`~ueejam.track`.
 
     Raises
     ------
@@ -726,7 +726,7 @@ def hover_path(scenario: Scenario, point, speed: float, label: str = "hover", br
 def hover_source(scenario: Scenario) -> Trajectory:
     """Fly to above the source at the max-range speed, hover, fly to the end (a UAV that hovers).
 
-    The max-range speed (least energy per metre, :meth:`ueejam.aircraft.RotaryWing.max_range_speed`)
+    The max-range speed (least energy per metre, :meth:`ueejam.RotaryWing.max_range_speed`)
     flies the legs with the least energy; with no jammers the source is the point of highest
     rate, so this is the "hover over the source" reference of a flight with no jammers. Where
     the legs at that speed do not fit in T, they are flown faster (the slowest speed that fits).
@@ -781,7 +781,7 @@ def best_straight(scenario: Scenario) -> Trajectory:
     Along the segment start -> end at speed V in [D / T, v_max] (D = ||end - start||), stopping
     for the spare time T - D / V (less the braking) at the segment's point nearest the source
     (a UAV that hovers); V maximises the EE of this reference (a grid refined by a bounded
-    search), and the result is made feasible with :func:`~ueejam.initial.track`. The constant-velocity
+    search), and the result is made feasible with :func:`~ueejam.track`. The constant-velocity
     :func:`~ueejam.straight_line` (V = D / T) is a candidate too; the better of the two by
     :func:`ueejam.evaluate` is returned.
     """

@@ -8,7 +8,7 @@ points), so code that lists the jammers reads as before.
 
 Its numpy side is the uncertainty set of the positions (:func:`ueejam.bounds.uncertainty_set`:
 the listed points, or disks of radius r_m > 0, beyond the paper); its cvxpy side is
-:meth:`Jammers.terms`, (19), (21) and (23) of the subproblem with the channel's bound, or
+:meth:`ueejam.Jammers.terms`, (19), (21) and (23) of the subproblem with the channel's bound, or
 (14) without jammers.
 """
 

@@ -10,7 +10,7 @@
 
 The algorithm names stay as shortcuts: ``solve(s, "max-ee")`` is ``solve(s, MaxEE())``.
 Each objective states how the subproblem's objective is formed from the bounds of (24)
-(:meth:`problem`) and what number ranks its designs (:meth:`rank`, larger is better).
+(``problem``) and what number ranks its designs (``rank``, larger is better).
 """
 
 from __future__ import annotations
@@ -111,7 +111,7 @@ BY_NAME: dict[str, Objective] = {
     "max-throughput": MaxThroughput(),
     "max-ee-no-jamming": MaxEE(jamming=False),
 }
-#: The kinds of subproblem (:attr:`MaxEE.kind` ...), each with the terms it needs.
+#: The kinds of subproblem (``MaxEE.kind`` ...), each with the terms it needs.
 KINDS = ("ee", "throughput", "energy")
 
 

@@ -137,7 +137,7 @@ class SolveOptions:
         inside. "merged" makes one convex solve per SCA iteration, with lambda the EE of
         the current point (each step still cannot lower the EE). "coarse-to-fine"
         (default) is "merged" that first converges on ``coarse_dt`` slots, maps the
-        result to the scenario's slots (:func:`ueejam.algorithms.resample`) and converges there;
+        result to the scenario's slots (:func:`ueejam.resample`) and converges there;
         where that first stage does not apply it is "merged", and the solution's options
         say so.
     mu : float
@@ -230,6 +230,7 @@ TABLE1_SETTINGS: Mapping[str, Any] = {
     "bound_height": True,
     "robust": True,
 }
+#: The options of Table I's runs, every one pinned (:data:`TABLE1_SETTINGS`).
 TABLE1_OPTIONS = SolveOptions(**TABLE1_SETTINGS)
 #: Algorithm 1 as printed: the nested loops from the straight-line start, at the scenario's slots
 #: only, with no guarantee (the straightforward strategy of ``python -m benchmarks solver``).

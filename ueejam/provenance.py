@@ -30,7 +30,7 @@ SUMMARY_UNITS = {
     "max_residual": "1",
 }
 #: Units of the settings of :class:`ueejam.Scenario`, its fields and its parts' shortcuts (SI; "" for names,
-#: "1" for pure numbers; :func:`ueejam.scenario.setting_names`).
+#: "1" for pure numbers; ``ueejam.scenario.setting_names``).
 SCENARIO_UNITS = {
     "T": "s",
     "dt": "s",

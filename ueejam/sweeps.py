@@ -4,7 +4,7 @@
 cache (so an interrupted sweep resumes where it stopped), with a progress bar, and
 returns a tidy table: one row per run with its parameters, metrics and status (with
 ``return_solutions=True``, a :class:`SweepResult` holding the solutions too).
-:func:`write_sweep` writes a sweep as records: one CSV, its sidecar JSON (the grid, the
+:func:`ueejam.write_sweep` writes a sweep as records: one CSV, its sidecar JSON (the grid, the
 versions, the units of every column) and one solution file per run.
 
 The executor is any :class:`concurrent.futures.Executor`: by default a local process
@@ -219,8 +219,8 @@ def sweep(
         ``table1_throughput_kbit`` and ``table1_energy_efficiency`` in Table I's convention,
         ``delta_k_j``, ``max_residual``; NaN for a failed run); ``solves``, ``converged``
         and ``from_cache`` (loaded from the cache, not solved, in this call); ``note``
-        (:func:`run_note`: :data:`ZERO_SOLVES` when the design is a start returned unchanged,
-        else ""). With ``return_solutions=True``, a :class:`SweepResult` of these rows and
+        (:func:`ueejam.sweeps.run_note`: :data:`ueejam.sweeps.ZERO_SOLVES` when the design is a
+        start returned unchanged, else ""). With ``return_solutions=True``, a :class:`SweepResult` of these rows and
         the solutions, in the same order (None for a failed run). The units of the columns
         are :func:`ueejam.provenance.column_units`.
     """
@@ -247,12 +247,12 @@ def sweep(
 
 @dataclass(frozen=True)
 class SweepResult:
-    """A sweep with its solutions: :func:`sweep` with ``return_solutions=True``.
+    """A sweep with its solutions: :func:`ueejam.sweep` with ``return_solutions=True``.
 
     Attributes
     ----------
     rows : list of dict
-        The table, as :func:`sweep` returns it.
+        The table, as :func:`ueejam.sweep` returns it.
     solutions : list of Solution or None
         The solution of each row, in the order of ``rows``; None where the run failed.
     """
