@@ -57,7 +57,7 @@ def test_an_unknown_check_is_named_with_the_known_ones():
 
 def _dcp_answer(con_18=None) -> dict:
     v, tau, v_f = cp.Variable(2), cp.Variable(pos=True), np.array([12.0, 4.0])
-    c2 = ueejam.Scenario().c2
+    c2 = ueejam.Scenario().aircraft.c2
     right_18 = cp.square(tau) <= np.sum(v_f**2) + 2 * v_f @ (v - v_f)
     return dict(
         v=v,

@@ -23,7 +23,7 @@ PAGE = NOTEBOOKS / "roadmap.ipynb"
 #: and (2) counted from the first slot.
 WRONG = {
     "rm-ex-dcp": """v, tau, v_f = cp.Variable(2), cp.Variable(pos=True), np.array([12.0, 4.0])
-c2 = ueejam.Scenario().c2
+c2 = ueejam.Scenario().aircraft.c2
 induced = c2 * cp.inv_pos(cp.norm(v))
 con_11c = tau <= cp.norm(v)
 con_18 = cp.square(tau) <= cp.sum_squares(v)""",

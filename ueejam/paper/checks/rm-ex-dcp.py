@@ -22,7 +22,7 @@ test = {
                 {
                     "code": _SETUP
                     + """>>> at([3.0, 4.0], 1.0)
->>> bool(np.isclose(induced.value, Scenario().c2 / 5.0))
+>>> bool(np.isclose(induced.value, Scenario().aircraft.c2 / 5.0))
 True
 >>> induced.is_dcp()
 False
@@ -64,7 +64,7 @@ True
                 {
                     "code": _SETUP
                     + """>>> at([6.0, 8.0], 1.0)
->>> bool(np.isclose(induced.value, Scenario().c2 / 10.0))
+>>> bool(np.isclose(induced.value, Scenario().aircraft.c2 / 10.0))
 True
 >>> at([0.0, 0.0], 0.1); bool(con_18.value(tolerance=1e-9))   # V^l = -160 < 0: no tau is allowed
 False
