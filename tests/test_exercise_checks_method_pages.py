@@ -282,7 +282,8 @@ def test_sm_checks():
     )
     for label in ("sm-ex-30", "sm-ex-range", "sm-ex-dt", "sm-ex-case"):
         assert passes(label, ns), label
-    assert not passes("sm-ex-30", dict(ns, v_star=(ns["s"].aircraft.c2 / ns["s"].aircraft.c1) ** 0.25))  # the range speed
+    plane = ns["s"].aircraft
+    assert not passes("sm-ex-30", dict(ns, v_star=(plane.c2 / plane.c1) ** 0.25))  # the range speed
     assert not passes("sm-ex-range", dict(ns, v_range=ns["v_star"]))  # the speed of least power
     assert not passes("sm-ex-range", dict(ns, v_range=39.5))  # the rounded value
     assert not passes("sm-ex-dt", dict(ns, ratio_table1=1 / ns["ratio_table1"]))  # 1 s over 0.5 s
