@@ -198,6 +198,11 @@ def _compute(design: dict, algorithm: Any, options: SolveOptions, code: str, cac
     return solve_with(scenario, algorithm, options, benchmarks=benchmarks)
 
 
+# joblib notes it when hashing a call's arguments took over half a second (a busy machine: the key is a
+# scenario's dict, the options and a code hash); the results are correct, and a page would print the note
+warnings.filterwarnings("ignore", message="Persisting input arguments took", category=UserWarning)
+
+
 class ResultCache:
     """Solutions of :func:`ueejam.solve`, kept on disk between runs and processes.
 
