@@ -15,7 +15,6 @@ Each objective states how the subproblem's objective is formed from the bounds o
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -125,8 +124,3 @@ def objective_from(value: Any) -> Objective:
         f"unknown algorithm {value!r}; choose one of {', '.join(BY_NAME)}, or an objective: "
         "ueejam.MaxEE(), ueejam.MaxThroughput(), ueejam.LeastEnergy(min_kbit=...)"
     )
-
-
-def is_finite_rank(x: float) -> bool:
-    """Whether a rank is a number (not the -inf of a failed run)."""
-    return math.isfinite(x)

@@ -378,12 +378,10 @@ def _jammers(value: Any, old: Jammers | None = None, **flat: Any) -> Jammers:
         base = value
     elif old is None:
         base = Jammers(value)
-    else:
-        kept = Jammers(
-            old.positions,
-            *(old.powers if "P_m" not in flat else DEFAULT_POWER, old.radius if "jammer_radius" not in flat else 0.0),
-        )
-        base = kept.moved(value)
+    else:  # the old powers and radii that are not given anew, kept per jammer when the count is unchanged
+        powers = DEFAULT_POWER if "P_m" in flat else old.powers
+        radius = 0.0 if "jammer_radius" in flat else old.radius
+        base = Jammers(old.positions, powers, radius).moved(value)
     return Jammers(base.positions, flat.get("P_m", base.powers), flat.get("jammer_radius", base.radius))
 
 
