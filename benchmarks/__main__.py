@@ -116,6 +116,7 @@ def _classroom_runs(args, server: str) -> dict:
                     behaviour=args.behaviour,
                     spares=args.spares,
                     server=server,
+                    prestart=not args.hub_cold,
                 )
             )
         except BaseException:
@@ -242,6 +243,12 @@ def parser() -> argparse.ArgumentParser:
         help="classroom: python -m ueejam classroom (default); hub: a JupyterHub with a server per student "
         "(deploy/jupyterhub_config.py; pip install -r deploy/requirements-hub.txt); both: the two, one after "
         "the other, recorded side by side",
+    )
+    p.add_argument(
+        "--hub-cold",
+        action="store_true",
+        help="on the hub, no pre-start: each student's server spawns at their login (default: the lecturer starts "
+        "every server before the class, python -m ueejam.classroom.hub --prestart, as the class server its kernels)",
     )
     p.add_argument(
         "--repeat",

@@ -616,10 +616,9 @@ async def _run_students(
     spread = min(ARRIVAL_S, seconds / 3)
     arrivals = sorted(rng.uniform(0, spread) for _ in range(students))
     arrivals[0] = 0.0
-    if behaviour == "real":  # the late ones arrive within 10 s of LATE_S (or of two thirds of a shorter run)
-        late_at = min(LATE_S, 2 * seconds / 3)
-        for i in _chosen(students, LATE_SHARE, salt=2) - {0}:
-            arrivals[i] = late_at + rng.uniform(0.0, 10.0)
+    late, late_at = _late(students, behaviour, seconds)
+    for i in sorted(late):  # the late ones arrive within 10 s of late_at
+        arrivals[i] = late_at + rng.uniform(0.0, 10.0)
     env = {
         **os.environ,
         "HOME": str(home),
@@ -663,6 +662,30 @@ async def _run_students(
             for browser in browsers:
                 await browser.close()
     return roster
+
+
+def _late(students: int, behaviour: str, seconds: float) -> tuple[set[int], float]:
+    """The students who arrive late in a "real" class (none but in one), and when: LATE_S, or two thirds of
+    a shorter run (each within 10 s of it)."""
+    if behaviour != "real":
+        return set(), 0.0
+    return _chosen(students, LATE_SHARE, salt=2) - {0}, min(LATE_S, 2 * seconds / 3)
+
+
+def _prestarted(students: int, behaviour: str, seconds: float) -> list[int]:
+    """The students whose hub server the lecturer starts before the class (:func:`benchmarks.hub.prestart_class`).
+
+    Every one but those who arrive after the culler would have stopped their pre-started server: the
+    pre-start marks each server active once the class is ready, and the hub sees a student's traffic up
+    to its activity interval (HUB_CULL_S / 4) late, so a student arriving later than HUB_CULL_S less that
+    interval may find their server culled under their page loading. With the bench's short cull (HUB_CULL_S,
+    120 s) those are the late tenth (LATE_S, 120 s): their servers start at their login, as without a
+    pre-start. A deployment's cull (``UEEJAM_HUB_CULL_S``, 600 s by default) keeps theirs.
+    """
+    late, late_at = _late(students, behaviour, seconds)
+    if late_at + 10.0 <= HUB_CULL_S - HUB_CULL_S / 4:
+        late = set()
+    return [i for i in range(students) if i not in late]
 
 
 def _free_ports(n: int) -> int:
@@ -735,6 +758,7 @@ def bench_classroom(
     behaviour: str = "steady",
     spares: int = SPARES,
     server: str = "classroom",
+    prestart: bool = True,
 ) -> dict:
     """Serve a class of ``students`` on loopback and drive them in headless Chromium for ``minutes``.
 
@@ -767,6 +791,10 @@ def bench_classroom(
     server : {"classroom", "hub"}
         Where the class is served (:data:`SERVERS`): the class server, or a JupyterHub with a server per
         student (its culler's idle timeout :data:`HUB_CULL_S`; ``spares`` and ``cull_idle_s`` do not apply).
+    prestart : bool
+        On the hub: the lecturer starts the students' servers before the class (:func:`_prestarted`; the
+        hub's analogue of the class server's pool of kernels started before the class), in its warm-up;
+        False: each student's server spawns at their login (``--hub-cold``).
 
     Returns
     -------
@@ -787,8 +815,8 @@ def bench_classroom(
         ``peak_memory_gb``, ``pss_gb``, ``kernel_rss_mb`` (median), ``cpu_per_student``
         (server CPU seconds per student per minute), ``warmup_s``, ``host_loop_s`` (the host's
         speed gauge before the run, :func:`host_loop_s`), ``steal`` (the share of CPU time
-        stolen by the hypervisor from the warm-up to the end) and ``students`` (the
-        :class:`Student` records).
+        stolen by the hypervisor from the warm-up to the end), ``prestarted`` (on the hub: the student
+        servers started in the warm-up) and ``students`` (the :class:`Student` records).
     """
     if isinstance(students, bool) or not isinstance(students, int) or students < 1:
         raise ValueError(f"students must be an integer >= 1, got {students!r}")
@@ -835,7 +863,7 @@ def bench_classroom(
         cpu_times0 = psutil.cpu_times()
         with open(log_file, "w") as log:
             if server == "hub":
-                from .hub import hub_servers, start_hub, stop_hub, wait_for_hub
+                from .hub import hub_servers, prestart_class, start_hub, stop_hub, wait_for_hub
 
                 hub = start_hub(scratch / "hub", port, HUB_CULL_S, log)
                 proc = hub.proc
@@ -846,14 +874,20 @@ def bench_classroom(
                 results = ClassResults(settings.directory / "results")
         sampler = None
         servers_left = None
+        prestarted = None
         try:
             if hub is not None:
                 warmup = wait_for_hub(hub)
+                early = _prestarted(students, behaviour, minutes * 60) if prestart else []
+                if early:  # as the lecturer does before a lecture: the servers, not yet their kernels
+                    warmup += prestart_class(hub, early, log=say)
+                prestarted = len(early)
             else:
                 warmup = wait_until_warm(proc, port, kernels, results, timeout=120 + 30 * kernels)
             base = server_usage(proc.pid)
             lookups0 = results.lookups()
-            say(f"ready after {warmup:.0f} s: {base['kernels']} kernels, {base['rss'] / 1e9:.2f} GB (RSS sum)")
+            ready = "" if hub is None else f"{prestarted} student servers pre-started ({students - prestarted} not), "
+            say(f"ready after {warmup:.0f} s: {ready}{base['kernels']} kernels, {base['rss'] / 1e9:.2f} GB (RSS sum)")
             sampler = _Sampler(proc.pid)
             sampler.start()
             t0 = time.monotonic()
@@ -959,6 +993,7 @@ def bench_classroom(
         students=roster,
         slots=slots,
         servers_left=servers_left,
+        prestarted=prestarted,
         singleuser_rss_mb=sampler.singleuser_rss_median / 1e6 if hub is not None else None,
         memory_per_student_mb=sampler.peak / 1e6 / students,
     )
@@ -1060,7 +1095,7 @@ _RECORDED = (
 
 
 #: Kept too where a run has them: where it served (:data:`SERVERS`), and a hub's figures.
-_RECORDED_IF_ANY = ("server", "servers_left", "singleuser_rss_mb", "memory_per_student_mb")
+_RECORDED_IF_ANY = ("server", "servers_left", "prestarted", "singleuser_rss_mb", "memory_per_student_mb")
 
 
 def _run_figures(out: dict) -> dict:
@@ -1131,6 +1166,7 @@ def record_of(outs: dict | Sequence[dict], minutes: float, seed: int, invalid: i
             f"python -m benchmarks classroom --students {students} --minutes {minutes:g} "
             f"--seed {seed} --invalid {invalid} --behaviour {behaviour} --spares {spares.pop()} --repeat {len(runs)}"
             + (f" --server {server}" if server != "classroom" else "")
+            + (" --hub-cold" if server == "hub" and not runs[median].get("prestarted") else "")
         ),
         date=datetime.now(UTC).isoformat(timespec="seconds"),
     )

@@ -2,8 +2,10 @@
 
 :func:`start_hub` runs ``python -m jupyterhub`` with the deployment's own config file on
 loopback ports, a fresh directory and short cull timeouts, with a read-only API token for
-:func:`hub_servers` (which students have a server). :func:`login` signs a student in on the
-hub's page in Playwright (async), which spawns their server and lands on the explorer.
+:func:`hub_servers` (which students have a server) and the lecturer's token for :func:`prestart_class`
+(every student's server started before the class, as the class server starts its kernels).
+:func:`login` signs a student in on the hub's page in Playwright (async), which spawns their server
+(unless pre-started) and lands on the explorer.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ import urllib.request
 from dataclasses import dataclass
 from pathlib import Path
 
-from ueejam.classroom.hub import DEFAULT_URL
+from ueejam.classroom.hub import DEFAULT_URL, ENV_LECTURER_TOKEN, prestart
 
 #: The deployment's config file (outside the package).
 CONFIG = Path(__file__).resolve().parents[1] / "deploy" / "jupyterhub_config.py"
@@ -37,12 +39,13 @@ def hub_installed() -> bool:
 
 @dataclass(frozen=True)
 class Hub:
-    """A running hub: its process, public address, directory and monitor token."""
+    """A running hub: its process, public address, directory, monitor token and lecturer token."""
 
     proc: subprocess.Popen
     url: str
     directory: Path
     token: str
+    lecturer_token: str | None = None
 
     @property
     def class_dir(self) -> Path:
@@ -56,7 +59,7 @@ class Hub:
 
 def start_hub(directory: Path, port: int, cull_s: int, log) -> Hub:
     """Start the deployment's hub in ``directory`` on 127.0.0.1:``port`` (and the two ports above it)."""
-    token = secrets.token_hex(16)
+    token, lecturer = secrets.token_hex(16), secrets.token_hex(16)
     Path(directory).mkdir(parents=True, exist_ok=True)
     env = {
         **os.environ,
@@ -66,6 +69,7 @@ def start_hub(directory: Path, port: int, cull_s: int, log) -> Hub:
         "UEEJAM_HUB_IP": "127.0.0.1",
         "UEEJAM_HUB_CULL_S": str(cull_s),
         "UEEJAM_HUB_MONITOR_TOKEN": token,
+        ENV_LECTURER_TOKEN: lecturer,
     }
     env["PYTHONPATH"] = os.pathsep.join(p for p in (str(CONFIG.parents[1]), env.get("PYTHONPATH")) if p)
     proc = subprocess.Popen(
@@ -76,7 +80,7 @@ def start_hub(directory: Path, port: int, cull_s: int, log) -> Hub:
         stderr=subprocess.STDOUT,
         start_new_session=True,
     )
-    return Hub(proc, f"http://127.0.0.1:{port}", Path(directory), token)
+    return Hub(proc, f"http://127.0.0.1:{port}", Path(directory), token, lecturer)
 
 
 def wait_for_hub(hub: Hub, timeout: float = 120.0) -> float:
@@ -117,8 +121,13 @@ def stop_hub(hub: Hub, timeout: float = 120) -> None:
 
 
 def student_name(index: int) -> str:
-    """The hub account of student ``index``."""
+    """The hub account of student ``index`` (as ``python -m ueejam.classroom.hub --students N`` names them)."""
     return f"student{index:02d}"
+
+
+def prestart_class(hub: Hub, indices, timeout: float = 900.0, log=print) -> float:
+    """The lecturer's pre-start (:func:`ueejam.classroom.hub.prestart`) of students ``indices``; returns its seconds."""
+    return prestart(hub.url, hub.lecturer_token, [student_name(i) for i in indices], timeout_s=timeout, log=log)
 
 
 async def login(page, hub: Hub, student: str, timeout_s: float) -> None:

@@ -18,6 +18,9 @@
 #                         results (default ~/ueejam-hub)
 #   UEEJAM_HUB_CULL_S     seconds a server may be idle (its tab closed) before the culler stops it (default 600)
 #   UEEJAM_HUB_MONITOR_TOKEN  an API token for a read-only service "ueejam-monitor" (the hub's bench and test)
+#   UEEJAM_HUB_LECTURER_TOKEN an API token for a service "ueejam-lecturer" that creates the class's accounts
+#                         and starts their servers before a lecture: python -m ueejam.classroom.hub --prestart
+#                         (the same variable set; book/classroom.md)
 import os
 import sys
 from pathlib import Path
@@ -25,6 +28,8 @@ from pathlib import Path
 from ueejam.cache import private_directory
 from ueejam.classroom.hub import (
     DEFAULT_URL,
+    ENV_LECTURER_TOKEN,
+    LECTURER_SCOPES,
     hub_record,
     install_app,
     singleuser_args,
@@ -142,4 +147,17 @@ if monitor:
             "scopes": ["list:users", "read:users", "read:servers"],
             "services": ["ueejam-monitor"],
         }
+    )
+# the lecturer's pre-start (ueejam.classroom.hub.prestart): every student's server before the lecture.
+# The culler counts a server nobody has opened yet as idle since its last activity (jupyterhub-idle-culler
+# 2.0: last_activity, else its start); it has no option for a server not opened yet (--max-age culls even
+# busy servers, --cull-users deletes accounts; only a Python cull_arbiter_hook could, and a server's model
+# does not tell "opened"). So the pre-start marks every server active once the whole class is ready: the
+# students have UEEJAM_HUB_CULL_S from then to arrive (600 s by default; set it longer than the latest
+# student comes after the pre-start), and a later student's server, culled, starts again at their login.
+lecturer = os.environ.get(ENV_LECTURER_TOKEN)
+if lecturer:
+    c.JupyterHub.services.append({"name": "ueejam-lecturer", "api_token": lecturer})
+    c.JupyterHub.load_roles.append(
+        {"name": "ueejam-lecturer", "scopes": list(LECTURER_SCOPES), "services": ["ueejam-lecturer"]}
     )

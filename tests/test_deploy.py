@@ -16,9 +16,13 @@ from traitlets.config.loader import PyFileConfigLoader
 
 from ueejam.classroom.hub import (
     DEFAULT_URL,
+    LECTURER_SCOPES,
+    _main,
+    class_names,
     cluster_sizing,
     hub_record,
     install_app,
+    prestart,
     singleuser_args,
     sizing_table,
     start_student,
@@ -69,6 +73,125 @@ def test_a_roster_file_allows_its_names_only(tmp_path, monkeypatch):
     roster.write_text("ann\n\nben \n")
     c = _hub_config(tmp_path, monkeypatch, UEEJAM_HUB_STUDENTS=str(roster))
     assert c.Authenticator.allowed_users == {"ann", "ben"} and "allow_all" not in c.Authenticator
+
+
+def test_the_lecturer_service_and_its_role_exist_only_with_its_token(tmp_path, monkeypatch):
+    monkeypatch.delenv("UEEJAM_HUB_LECTURER_TOKEN", raising=False)
+    c = _hub_config(tmp_path, monkeypatch)
+    assert "ueejam-lecturer" not in [s["name"] for s in c.JupyterHub.services]
+    assert "ueejam-lecturer" not in [r["name"] for r in c.JupyterHub.load_roles]
+    c = _hub_config(tmp_path, monkeypatch, UEEJAM_HUB_LECTURER_TOKEN="a-lecturer-token")
+    assert {"name": "ueejam-lecturer", "api_token": "a-lecturer-token"} in c.JupyterHub.services
+    role = next(r for r in c.JupyterHub.load_roles if r["name"] == "ueejam-lecturer")
+    assert role["services"] == ["ueejam-lecturer"]
+    assert sorted(role["scopes"]) == sorted(LECTURER_SCOPES)
+    assert sorted(LECTURER_SCOPES) == ["admin:users", "read:servers", "start:servers", "users:activity"]
+    from jupyterhub.scopes import scope_definitions
+
+    assert set(LECTURER_SCOPES) <= set(scope_definitions)  # names the installed JupyterHub knows
+
+
+class _FakeHub:
+    """The hub's REST API as :func:`prestart` uses it, on a loopback port; records every request."""
+
+    def __init__(self, existing=(), never_ready=()):
+        import http.server
+        import threading
+
+        self.users = {name: None for name in existing}  # name -> None (no server), "pending" or "ready"
+        self.never_ready = set(never_ready)
+        self.requests = []
+        fake = self
+
+        class Handler(http.server.BaseHTTPRequestHandler):
+            def log_message(self, *args):
+                pass
+
+            def _answer(self, status, body=None):
+                data = b"" if body is None else json.dumps(body).encode()
+                self.send_response(status)
+                self.send_header("Content-Length", str(len(data)))
+                self.end_headers()
+                self.wfile.write(data)
+
+            def _handle(self):
+                length = int(self.headers.get("Content-Length") or 0)
+                body = json.loads(self.rfile.read(length)) if length else None
+                fake.requests.append((self.command, self.path, body, self.headers["Authorization"]))
+                if self.headers["Authorization"] != "token the-token":
+                    return self._answer(403, {"message": "forbidden"})
+                parts = self.path.split("/")  # "", "hub", "api", "users", name, "server" | "activity"
+                name = parts[4] if len(parts) > 4 else None
+                if self.command == "POST" and self.path == "/hub/api/users":
+                    for n in body["usernames"]:
+                        fake.users[n] = None
+                    return self._answer(201, [{"name": n} for n in body["usernames"]])
+                if name not in fake.users:
+                    return self._answer(404, {"message": "no such user"})
+                if self.command == "GET":
+                    state = fake.users[name]
+                    if state == "pending" and name not in fake.never_ready:
+                        fake.users[name] = "ready"  # ready at the next look
+                    servers = {} if state is None else {"": {"ready": state == "ready", "pending": None}}
+                    return self._answer(200, {"name": name, "servers": servers})
+                if parts[5] == "server":
+                    if fake.users[name] == "ready":
+                        return self._answer(400, {"message": f"{name}'s server is already running"})
+                    fake.users[name] = "pending"
+                    return self._answer(202)
+                return self._answer(200 if fake.users[name] else 400)  # activity
+
+            do_GET = do_POST = _handle
+
+        self.server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), Handler)
+        self.url = f"http://127.0.0.1:{self.server.server_address[1]}"
+        self.thread = threading.Thread(target=self.server.serve_forever, daemon=True)
+
+    def __enter__(self):
+        self.thread.start()
+        return self
+
+    def __exit__(self, *exc):
+        self.server.shutdown()
+        self.server.server_close()
+
+
+def test_prestart_creates_the_missing_accounts_starts_every_server_and_waits_until_ready():
+    with _FakeHub(existing=["ann"]) as hub:
+        hub.users["ann"] = "ready"  # ann's server already runs: 400, as the hub answers
+        took = prestart(hub.url + "/", "the-token", ["ann", "ben", "cy", "ben"], 10, poll_s=0.01, log=lambda *a: None)
+        assert took >= 0 and hub.users == {"ann": "ready", "ben": "ready", "cy": "ready"}
+        posts = [(path, body) for method, path, body, _ in hub.requests if method == "POST"]
+        assert posts[0] == ("/hub/api/users", {"usernames": ["ben", "cy"]})  # only those that did not exist
+        assert [p for p, _ in posts[1:4]] == [f"/hub/api/users/{n}/server" for n in ("ann", "ben", "cy")]
+        activity = posts[4:]  # the culler's clock starts once the class is ready
+        assert [p for p, _ in activity] == [f"/hub/api/users/{n}/activity" for n in ("ann", "ben", "cy")]
+        assert set(activity[0][1]) == {"servers"} and activity[0][1]["servers"][""]["last_activity"].endswith("Z")
+        assert {auth for *_, auth in hub.requests} == {"token the-token"}
+
+
+def test_prestart_names_the_students_not_ready_in_time_and_a_refusal():
+    with _FakeHub(never_ready=["ben", "dan"]) as hub:
+        with pytest.raises(TimeoutError, match=r"^2 of 3 student servers not ready within 0.2 s: ben, dan$"):
+            prestart(hub.url, "the-token", ["ann", "ben", "dan"], timeout_s=0.2, poll_s=0.01, log=lambda *a: None)
+        with pytest.raises(RuntimeError, match="the hub refused to read eve \\(403\\): {'message': 'forbidden'}"):
+            prestart(hub.url, "a-wrong-token", ["eve"], log=lambda *a: None)
+
+
+def test_the_prestart_command_reads_the_token_and_the_class(tmp_path, monkeypatch, capsys):
+    roster = tmp_path / "class.txt"
+    roster.write_text("ann\n\nben \n")
+    assert class_names(str(roster)) == ["ann", "ben"]
+    assert class_names("3") == ["student00", "student01", "student02"]  # the hub bench's accounts
+    monkeypatch.delenv("UEEJAM_HUB_LECTURER_TOKEN", raising=False)
+    with pytest.raises(SystemExit):
+        _main(["--prestart", "--students", "3"])
+    assert "UEEJAM_HUB_LECTURER_TOKEN" in capsys.readouterr().err
+    monkeypatch.setenv("UEEJAM_HUB_LECTURER_TOKEN", "the-token")
+    with _FakeHub() as hub:
+        assert _main(["--prestart", "--hub-url", hub.url, "--students", str(roster)]) == 0
+        assert hub.users == {"ann": "ready", "ben": "ready"}
+    assert "2 student servers ready after" in capsys.readouterr().out
 
 
 def _mib(text) -> float:

@@ -16,6 +16,9 @@ the Zero to JupyterHub chart) build on the pieces here, so the hub serves the ex
   (:data:`ENV_SETTINGS`, in their home: :mod:`ueejam.classroom.settings`) and starts from them;
   the figure then comes from the class's results. A refused setting is never kept: it stays
   in that student's page only, and a reload shows their last good result.
+- **Servers started before the lecture** (:func:`prestart`, ``python -m ueejam.classroom.hub
+  --prestart``), as the class server starts its kernels before the class: a hub that spawns every
+  student's server at their login spawns the whole class in the lecture's first minute.
 - **Limits per student from the bench's measurements** (:func:`student_limits`): memory for
   the single-user server and two explorer kernels (a reload's new kernel starts before the old
   one's page has gone), CPU for one solve at a time.
@@ -288,6 +291,127 @@ def start_student(home: str | Path, prewarmed: str | Path) -> Path:
     return target
 
 
+#: The environment variable of the lecturer's API token (``deploy/jupyterhub_config.py``'s
+#: "ueejam-lecturer" service, and :func:`prestart`'s command line).
+ENV_LECTURER_TOKEN = "UEEJAM_HUB_LECTURER_TOKEN"
+#: The lecturer service's scopes (JupyterHub 6): create the class's accounts ("admin:users": the
+#: only scope of POST /hub/api/users), start their servers ("start:servers", not "servers", which
+#: could stop them too), read whether each is ready ("read:servers") and start the culler's clock
+#: once the class is ready ("users:activity").
+LECTURER_SCOPES = ("admin:users", "start:servers", "read:servers", "users:activity")
+#: Seconds :func:`prestart` waits for every server: a class spawning at once on a small machine is slow.
+PRESTART_TIMEOUT_S = 900.0
+
+
+def _hub_api(hub_url: str, token: str, method: str, path: str, body=None, timeout: float = 60.0):
+    """One request to the hub's REST API: (status, decoded JSON or None); an HTTP error's status too."""
+    import urllib.error
+    import urllib.request
+
+    data = None if body is None else json.dumps(body).encode()
+    req = urllib.request.Request(
+        f"{hub_url.rstrip('/')}/hub/api{path}",
+        data=data,
+        method=method,
+        headers={"Authorization": f"token {token}", **({"Content-Type": "application/json"} if data else {})},
+    )
+    try:
+        with urllib.request.urlopen(req, timeout=timeout) as r:
+            status, text = r.status, r.read()
+    except urllib.error.HTTPError as e:
+        status, text = e.code, e.read()
+    try:
+        return status, json.loads(text) if text else None
+    except ValueError:
+        return status, None
+
+
+def prestart(
+    hub_url: str,
+    token: str,
+    students,
+    timeout_s: float = PRESTART_TIMEOUT_S,
+    poll_s: float = 2.0,
+    log=print,
+) -> float:
+    """Start every student's server on the hub at ``hub_url`` before a lecture; returns the seconds it took.
+
+    The hub's analogue of the class server's warm-up (its pool of kernels started before the class):
+    a hub spawns a server when its student logs in, so a class logging in at once starts every
+    server and every kernel in the lecture's first minute, on the cores the class is using.
+    With ``token`` (of the "ueejam-lecturer" service, :data:`LECTURER_SCOPES`) this creates the
+    accounts of ``students`` (names) that do not exist, asks for each one's server (the hub
+    spawns them, ``concurrent_spawn_limit`` at a time: the rest are asked again), waits until every one is ready, then
+    marks each server active now: the idle culler counts a server nobody has opened as idle since
+    its last activity, so the class has the culler's timeout from the end of this call to arrive.
+    Raises TimeoutError naming the students whose server was not ready within ``timeout_s``,
+    and RuntimeError on a refused request.
+    """
+    import time
+    from datetime import UTC, datetime
+    from urllib.parse import quote
+
+    names = list(dict.fromkeys(students))
+    if not names:
+        raise ValueError("no students to pre-start")
+    t0 = time.monotonic()
+    missing = []
+    for name in names:
+        status, answer = _hub_api(hub_url, token, "GET", f"/users/{quote(name)}")
+        if status == 404:
+            missing.append(name)
+        elif status != 200:  # 403: not the lecturer's token, or not its scopes
+            raise RuntimeError(f"the hub refused to read {name} ({status}): {answer}")
+    if missing:
+        status, answer = _hub_api(hub_url, token, "POST", "/users", {"usernames": missing})
+        if status not in (201, 409):  # 409: every one exists (created meanwhile)
+            raise RuntimeError(f"the hub refused to create {len(missing)} users ({status}): {answer}")
+        log(f"created {len(missing)} accounts")
+    to_start, waiting = list(names), set(names)
+    while True:
+        for name in list(to_start):
+            status, answer = _hub_api(hub_url, token, "POST", f"/users/{quote(name)}/server")
+            if status == 429:  # the hub's concurrent_spawn_limit: the rest at the next look
+                break
+            # 201 started, 202 spawning, 400 already running (or pending): each is on its way or ready
+            if status not in (201, 202, 400):
+                raise RuntimeError(f"the hub refused to start {name}'s server ({status}): {answer}")
+            to_start.remove(name)
+        for name in sorted(waiting.difference(to_start)):
+            status, user = _hub_api(hub_url, token, "GET", f"/users/{quote(name)}")
+            if status == 200 and (user.get("servers") or {}).get("", {}).get("ready"):
+                waiting.discard(name)
+        if not waiting:
+            break
+        if time.monotonic() - t0 > timeout_s:
+            raise TimeoutError(
+                f"{len(waiting)} of {len(names)} student servers not ready within {timeout_s:g} s: "
+                + ", ".join(sorted(waiting))
+            )
+        time.sleep(poll_s)  # polling interval of the hub's user models
+    now = datetime.now(UTC).isoformat().replace("+00:00", "Z")
+    body = {"servers": {"": {"last_activity": now}}}
+    unmarked = [n for n in names if _hub_api(hub_url, token, "POST", f"/users/{quote(n)}/activity", body)[0] != 200]
+    if unmarked:  # not fatal: their culler's clock runs from the server's start
+        log(f"could not mark {len(unmarked)} servers active (the token's scopes?): {', '.join(unmarked)}")
+    took = time.monotonic() - t0
+    log(f"{len(names)} student servers ready after {took:.0f} s")
+    return took
+
+
+def class_names(spec: str) -> list[str]:
+    """The students of ``--students``: a file of names, one a line (as the hub's ``UEEJAM_HUB_STUDENTS``),
+    or a count N: the accounts ``student00`` to ``student{N-1}`` (the hub bench's)."""
+    if spec.isdigit():
+        if int(spec) < 1:
+            raise ValueError(f"--students must be a file or a count >= 1, got {spec!r}")
+        return [f"student{i:02d}" for i in range(int(spec))]
+    names = [n.strip() for n in Path(spec).read_text().splitlines() if n.strip()]
+    if not names:
+        raise ValueError(f"no names in {spec}")
+    return names
+
+
 def _main(argv: list[str] | None = None) -> int:
     import argparse
 
@@ -297,9 +421,32 @@ def _main(argv: list[str] | None = None) -> int:
     group.add_argument(
         "--start-student", metavar="HOME", help="put the app in HOME and seed its class directory (--from)"
     )
+    group.add_argument(
+        "--prestart",
+        action="store_true",
+        help=f"before a lecture: start every student's server on the hub (token: ${ENV_LECTURER_TOKEN})",
+    )
     parser.add_argument("--from", dest="source", metavar="DIR", help="the pre-warmed class directory")
+    parser.add_argument("--hub-url", default="http://127.0.0.1:8000", help="the hub's address (--prestart)")
+    parser.add_argument(
+        "--students", metavar="FILE_OR_COUNT", help="--prestart: a file of names, one a line, or a count N"
+    )
+    parser.add_argument(
+        "--timeout", type=float, default=PRESTART_TIMEOUT_S, help="--prestart: seconds to wait for the servers"
+    )
     args = parser.parse_args(argv)
-    if args.prewarm:
+    if args.prestart:
+        token = os.environ.get(ENV_LECTURER_TOKEN)
+        if not token:
+            parser.error(f"--prestart needs the lecturer's token in ${ENV_LECTURER_TOKEN} (the hub's too)")
+        if not args.students:
+            parser.error("--prestart needs --students FILE_OR_COUNT")
+        try:
+            prestart(args.hub_url, token, class_names(args.students), timeout_s=args.timeout)
+        except (TimeoutError, RuntimeError, ValueError, OSError) as failed:
+            print(f"pre-start failed: {failed}")
+            return 1
+    elif args.prewarm:
         print(f"pre-warmed {args.prewarm}: {prewarm(args.prewarm)}")
     else:
         if not args.source:
