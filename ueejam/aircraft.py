@@ -430,8 +430,3 @@ def aircraft_from(name_or_part: Any, old: Any = None, **flat: Any):
             raise ValueError(f"{key} is a field of the {' and '.join(owner)} aircraft, not of {kind.name!r}")
         base[names[key]] = value
     return kind(**base)
-
-
-def of(scenario: Any):
-    """The aircraft part of ``scenario`` (``scenario.aircraft``)."""
-    return scenario.aircraft

@@ -93,14 +93,12 @@ def respect_constraints(scenario: Scenario, traj: Trajectory) -> Trajectory:
     free = scenario.replace(constraints=())  # track keeps (1)-(7); the constraints are checked here
     q = traj.q
     for attempt in range(REPAIR_ATTEMPTS):
-        scale = 2.0**attempt
-        refs = [c.repair(scenario, q, scale) for c in scenario.constraints]
-        if all(r is None for r in refs) and attempt == 0:
+        scale, ref = 2.0**attempt, q
+        for c in scenario.constraints:  # each constraint moves the positions it needs moved, in turn
+            moved = c.repair(scenario, ref, scale)
+            ref = ref if moved is None else moved
+        if ref is traj.q:  # every constraint already keeps its margin: the start as it is
             return traj
-        ref = q
-        for r in refs:  # each constraint pushes the positions it needs moved
-            if r is not None:
-                ref = r
         fixed = track(free, ref, label=traj.label)
         if max(c.residual(scenario, fixed.q) for c in scenario.constraints) <= FEASIBILITY_TOL:
             return fixed

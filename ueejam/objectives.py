@@ -9,16 +9,15 @@
   minimise E~ subject to dt sum R~^l >= min_kbit.
 
 The algorithm names stay as shortcuts: ``solve(s, "max-ee")`` is ``solve(s, MaxEE())``.
-Each objective states how the subproblem's objective is formed from the bounds of (24)
-(``problem``) and what number ranks its designs (``rank``, larger is better).
+Each objective states its ``kind``, which fixes how :func:`ueejam.subproblem.template` forms
+the subproblem's objective from the bounds of (24) (F(lambda) of (25), the rate sum, or E~ with
+the floor), and what number ranks its designs (``rank``, larger is better).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from typing import Any
-
-import cvxpy as cp
 
 from . import fields
 
@@ -43,10 +42,6 @@ class MaxEE:
         """The algorithm's name ("max-ee" or "max-ee-no-jamming")."""
         return "max-ee" if self.jamming else "max-ee-no-jamming"
 
-    def problem(self, numerator, denominator, lam, floor, scale: float):
-        """(25): minimise (lambda E~ - sum R~^l) / scale (lambda in Table I's kbit/J)."""
-        return cp.Minimize((lam * denominator - numerator) / scale)
-
     def rank(self, metrics: Any) -> float:
         """Table I's EE (the objective (24), kbit/J)."""
         return metrics.table1_energy_efficiency
@@ -59,10 +54,6 @@ class MaxThroughput:
     kind = "throughput"
     needs_energy = False
     name = "max-throughput"
-
-    def problem(self, numerator, denominator, lam, floor, scale: float):
-        """Maximise sum R~^l / scale."""
-        return cp.Maximize(numerator / scale)
 
     def rank(self, metrics: Any) -> float:
         """Table I's sum throughput (kbit, sum of R[n] without dt)."""
@@ -87,10 +78,6 @@ class LeastEnergy:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "min_kbit", fields.number("LeastEnergy.min_kbit", self.min_kbit, positive=True))
-
-    def problem(self, numerator, denominator, lam, floor, scale: float):
-        """Minimise E~ (in units of the scale's joules); the floor is a constraint of the subproblem."""
-        return cp.Minimize(denominator / scale)
 
     def delivers(self, metrics: Any) -> bool:
         """Whether the design delivers the floor (to a relative 1e-9)."""

@@ -151,8 +151,8 @@ class Constraint(Part, Protocol):
         """Its relative violation by the positions q (m), shape (N, 2); 0 when satisfied."""
         ...
 
-    def repair(self, s: Setting, q: np.ndarray) -> np.ndarray | None:
-        """Reference positions near q that satisfy it (for a start), or None when q does already."""
+    def repair(self, s: Setting, q: np.ndarray, scale: float = 1.0) -> np.ndarray | None:
+        """Reference positions near q that satisfy it with ``scale`` times its margin (for a start), or None."""
         ...
 
     def draw(self, ax) -> None:
