@@ -13,6 +13,11 @@ gauge (:mod:`benchmarks.host`) beside each:
    construction, the model's evaluation, the algorithms' bookkeeping).
 2. Table I from the command line, cold: ``python -m ueejam table1 --no-cache`` (the median
    of as many runs of each tree, in turn).
+
+Both are run for this tree twice (:data:`VARIANTS`): "new", with an empty store of compiled
+problems (:mod:`ueejam.compiled_store`: a machine's first process), and "stored", with the
+store an earlier, untimed run of the same work filled (every later process: the next
+student's kernel, notebook, test worker or run).
 3. The classroom explorer's re-solve after small changes: ``python -m benchmarks explorer``.
 
 And, in this process, the memory one compiled subproblem holds (Table I's case 4, N = 400,
@@ -35,7 +40,10 @@ import subprocess
 import sys
 import tempfile
 import time
+from contextlib import contextmanager
 from pathlib import Path
+
+from ueejam.compiled_store import STORE_ENV
 
 from .host import host_loop_s, with_provenance
 
@@ -96,16 +104,17 @@ print(json.dumps(dict(
 """
 
 
-def _env(tree: Path) -> dict:
-    """The environment of a run of ``tree``: its code first on the path, no result cache."""
-    return {**os.environ, "PYTHONPATH": str(tree), "UEEJAM_CACHE_DIR": ""}
+def _env(tree: Path, store: Path | None) -> dict:
+    """The environment of a run of ``tree``: its code first on the path, no result cache, the compiled problems'
+    store ``store`` (:mod:`ueejam.compiled_store`; None: none, which a base tree without a store ignores)."""
+    return {**os.environ, "PYTHONPATH": str(tree), "UEEJAM_CACHE_DIR": "", STORE_ENV: str(store or "off")}
 
 
-def _run(tree: Path, args: list[str], timeout: float = 1800) -> tuple[str, float]:
+def _run(tree: Path, args: list[str], store: Path | None = None, timeout: float = 1800) -> tuple[str, float]:
     """Run ``python args`` in ``tree``; (stdout, wall seconds). RuntimeError with its stderr if it fails."""
     t0 = time.perf_counter()
     done = subprocess.run(
-        [sys.executable, *args], cwd=tree, env=_env(tree), capture_output=True, text=True, timeout=timeout
+        [sys.executable, *args], cwd=tree, env=_env(tree, store), capture_output=True, text=True, timeout=timeout
     )
     wall = time.perf_counter() - t0
     if done.returncode != 0:
@@ -113,9 +122,19 @@ def _run(tree: Path, args: list[str], timeout: float = 1800) -> tuple[str, float
     return done.stdout, wall
 
 
-def breakdown(tree: Path, case: int) -> dict:
+@contextmanager
+def _store(kind: str | None, filled: Path):
+    """The compiled problems' store of a run: a new empty one ("empty"), ``filled`` ("filled"), or none (None)."""
+    if kind == "empty":
+        with tempfile.TemporaryDirectory(prefix="ueejam-compiled-") as empty:
+            yield Path(empty)
+    else:
+        yield filled if kind == "filled" else None
+
+
+def breakdown(tree: Path, case: int, store: Path | None = None) -> dict:
     """One cold Max-EE solve of Table I's ``case`` by ``tree``'s code in a fresh process, its time in parts."""
-    out, _ = _run(tree, ["-c", WORKER, str(case)])
+    out, _ = _run(tree, ["-c", WORKER, str(case)], store)
     row = json.loads(out.strip().splitlines()[-1])
     if not str(row.pop("module")).startswith(str(tree)):
         raise RuntimeError(f"the worker for {tree} imported another ueejam")
@@ -133,10 +152,10 @@ def _median_row(rows: list[dict]) -> dict:
     return row
 
 
-def table1_cli(tree: Path, jobs: int) -> tuple[float, list[dict]]:
+def table1_cli(tree: Path, jobs: int, store: Path | None = None) -> tuple[float, list[dict]]:
     """Seconds of ``python -m ueejam table1 --no-cache`` by ``tree``'s code (a new process, so cold), and its rows."""
     with tempfile.TemporaryDirectory(prefix="ueejam-table1-") as out:
-        _, wall = _run(tree, ["-m", "ueejam", "table1", "--no-cache", "--jobs", str(jobs), "--out", out])
+        _, wall = _run(tree, ["-m", "ueejam", "table1", "--no-cache", "--jobs", str(jobs), "--out", out], store)
         rows = json.loads((Path(out) / "table1.json").read_text())
     return wall, rows
 
@@ -280,6 +299,51 @@ def alternatives(repeat: int = 5) -> list[dict]:
     ]
 
 
+#: The runs of the cold comparisons: (tree, store of compiled problems: "empty", "filled" or None).
+VARIANTS = {"new": ("new", "empty"), "stored": ("new", "filled"), "base": ("base", None)}
+
+
+def _cold_runs(trees: dict[str, Path], filled: Path, jobs: int, repeat: int):
+    """Comparisons 1 and 2 for each of :data:`VARIANTS`, taken in turn; (cases, CLI medians, CLI runs, difference)."""
+    cases = {}
+    head = f"{'case':>4} {'run':<7}{'wall':>7}" + "".join(f"{PART_LABELS[p]:>18}" for p in PARTS)
+    print(f"1. Max EE, cold, the median of {repeat} runs of each, taken in turn (s; share of the wall)\n" + head)
+    for case in CASES:
+        runs = {name: [] for name in VARIANTS}
+        for _ in range(repeat):
+            for name, (tree, kind) in VARIANTS.items():
+                with _store(kind, filled) as store:
+                    runs[name].append(breakdown(trees[tree], case, store))
+        for name in VARIANTS:
+            row = _median_row(runs[name])
+            cases.setdefault(str(case), {})[name] = row
+            parts = "".join(f"{row[p]:>9.2f} ({row[p] / row['wall']:>4.0%})  " for p in PARTS)
+            print(f"{case:>4} {name:<7}{row['wall']:>7.2f}{parts}")
+        new, stored, old = (cases[str(case)][name] for name in ("new", "stored", "base"))
+        print(
+            f"     case {case}: Clarabel's share {old['share']:.0%} -> {new['share']:.0%} ({stored['share']:.0%} "
+            f"stored); wall {old['wall'] / new['wall']:.2f}x faster ({old['wall'] / stored['wall']:.2f}x stored); "
+            f"{new['compiles']} compilations ({stored['compiles']} stored, base {old['compiles']}); "
+            f"EE {new['ee']:.6f} (stored {stored['ee']:.6f}, base {old['ee']:.6f})"
+        )
+    cli_runs, cli_rows = {name: [] for name in VARIANTS}, {}
+    for _ in range(repeat):
+        for name, (tree, kind) in VARIANTS.items():
+            with _store(kind, filled) as store:
+                wall, cli_rows[name] = table1_cli(trees[tree], jobs, store)
+            cli_runs[name].append(wall)
+    cli = {name: statistics.median(walls) for name, walls in cli_runs.items()}
+    diff = max(largest_difference(cli_rows[name], cli_rows["base"]) for name in ("new", "stored"))
+    print(
+        f"\n2. Table I from the CLI, cold (--no-cache --jobs {jobs}), the median of {repeat} runs of each, in turn: "
+        f"new {cli['new']:.1f} s, stored {cli['stored']:.1f} s, base {cli['base']:.1f} s: "
+        f"{cli['base'] / cli['new']:.2f}x faster ({cli['base'] / cli['stored']:.2f}x stored) "
+        f"(runs: " + "; ".join(f"{n} {', '.join(f'{w:.1f}' for w in cli_runs[n])}" for n in VARIANTS) + "); "
+        f"the largest relative difference of any of our numbers in the table: {diff:.1e}"
+    )
+    return cases, cli, cli_runs, diff
+
+
 def _git_head(tree: Path) -> str:
     done = subprocess.run(["git", "-C", str(tree), "rev-parse", "--short", "HEAD"], capture_output=True, text=True)
     return done.stdout.strip() or "unknown"
@@ -292,41 +356,19 @@ def run_bench_compile(base: Path, jobs: int = 1, changes: int = 12, repeat: int 
         raise ValueError(f"base must be a worktree of ueejam (with ueejam/__init__.py), got {base}")
     trees = {"new": ROOT, "base": base}
     heads = {name: _git_head(tree) for name, tree in trees.items()}
-    print(f"trees: new = {ROOT} ({heads['new']}), base = {base} ({heads['base']}); {os.cpu_count()} cores\n")
-    gauges, cases = [host_loop_s()], {}
-    head = f"{'case':>4} {'tree':<5}{'wall':>7}" + "".join(f"{PART_LABELS[p]:>18}" for p in PARTS)
-    print(f"1. Max EE, cold, the median of {repeat} runs of each tree, taken in turn (s; share of the wall)\n" + head)
-    for case in CASES:
-        runs = {name: [] for name in trees}
-        for _ in range(repeat):
-            for name, tree in trees.items():
-                runs[name].append(breakdown(tree, case))
-        for name in trees:
-            row = _median_row(runs[name])
-            cases.setdefault(str(case), {})[name] = row
-            parts = "".join(f"{row[p]:>9.2f} ({row[p] / row['wall']:>4.0%})  " for p in PARTS)
-            print(f"{case:>4} {name:<5}{row['wall']:>7.2f}{parts}")
-        new, old = cases[str(case)]["new"], cases[str(case)]["base"]
-        print(
-            f"     case {case}: Clarabel's share {old['share']:.0%} -> {new['share']:.0%}; wall "
-            f"{old['wall'] / new['wall']:.2f}x faster; {new['compiles']} compilations (base {old['compiles']}); "
-            f"EE {new['ee']:.6f} (base {old['ee']:.6f})"
-        )
-    gauges.append(host_loop_s())
-    cli_runs, cli_rows = {name: [] for name in trees}, {}
-    for _ in range(repeat):
-        for name, tree in trees.items():
-            wall, cli_rows[name] = table1_cli(tree, jobs)
-            cli_runs[name].append(wall)
-    cli = {name: statistics.median(walls) for name, walls in cli_runs.items()}
-    table1_diff = largest_difference(cli_rows["new"], cli_rows["base"])
+    print(f"trees: new = {ROOT} ({heads['new']}), base = {base} ({heads['base']}); {os.cpu_count()} cores")
     print(
-        f"\n2. Table I from the CLI, cold (--no-cache --jobs {jobs}), the median of {repeat} runs of each, in turn: "
-        f"new {cli['new']:.1f} s, base {cli['base']:.1f} s, {cli['base'] / cli['new']:.2f}x faster "
-        f"(runs: new {', '.join(f'{w:.1f}' for w in cli_runs['new'])}; base "
-        f"{', '.join(f'{w:.1f}' for w in cli_runs['base'])}); the largest relative difference of any of our "
-        f"numbers in the table: {table1_diff:.1e}"
+        "'new' runs with an empty store of compiled problems (a machine's first run), 'stored' with one that an "
+        "earlier run of the same command filled (every later process: another student, notebook or run)\n"
     )
+    gauges, cases = [host_loop_s()], {}
+    with tempfile.TemporaryDirectory(prefix="ueejam-compiled-") as filled:
+        filled = Path(filled)
+        for case in CASES:  # fill the store: one run of each, untimed
+            breakdown(ROOT, case, filled)
+        table1_cli(ROOT, jobs, filled)
+        cases, cli, cli_runs, table1_diff = _cold_runs(trees, filled, jobs, repeat)
+    gauges.append(host_loop_s())
     gauges.append(host_loop_s())
     exp = {name: explorer(tree, changes) for name, tree in trees.items()}
     print(

@@ -86,6 +86,11 @@ class Clarabel(CLARABEL):
     def name(self) -> str:
         return NAME
 
+    def __reduce__(self):
+        # a pickled compiled problem (ueejam.compiled_store) names the one solver instance: cvxpy keys a
+        # problem's compiled form by its solver object, and a copy would make it compile again
+        return _solver, ()
+
     def solve_via_data(self, data, warm_start: bool, verbose: bool, solver_opts, solver_cache=None):
         data = dict(data)
         for key in (s.A, s.P):
@@ -123,3 +128,8 @@ class Clarabel(CLARABEL):
 
 #: The solver instance every solve of the library uses.
 SOLVER = Clarabel()
+
+
+def _solver() -> Clarabel:
+    """:data:`SOLVER` (what a pickled :class:`Clarabel` loads as)."""
+    return SOLVER

@@ -19,6 +19,8 @@ from typing import Any
 import cvxpy as cp
 import numpy as np
 
+from . import compiled_store
+
 #: compute(scenario, point) -> one array, or a tuple of arrays (one per parameter of the group).
 Compute = Callable[[Any, Any], Any]
 
@@ -74,22 +76,30 @@ class CompiledCache:
     ``get(key, make)`` returns the object stored under ``key`` for the calling thread, made by
     ``make()`` when there is none; the least recently used entry goes when there are more than
     ``size``. Keying by thread means two threads never set one problem's parameters at once.
+    With a ``namespace``, an entry this process does not hold is first looked for on disk,
+    and one it makes is kept there for the other processes (:mod:`ueejam.compiled_store`);
+    ``make`` then returns it compiled.
     """
 
-    def __init__(self, size: int) -> None:
+    def __init__(self, size: int, namespace: str | None = None) -> None:
         if isinstance(size, bool) or not isinstance(size, int) or size < 1:
             raise ValueError(f"size must be an integer >= 1, got {size!r}")
-        self.size = size
+        self.size, self.namespace = size, namespace
         self._entries: OrderedDict = OrderedDict()
         self._lock = threading.Lock()
 
     def get(self, key, make: Callable[[], Any]):
-        """The entry of ``key`` in this thread (made now if absent), marked as the most recently used."""
-        key = (threading.get_ident(), key)
+        """The entry of ``key`` in this thread (loaded or made now if absent), marked as the most recently used."""
+        thread_key = (threading.get_ident(), key)
         with self._lock:
-            entry = self._entries.pop(key, None)
+            entry = self._entries.pop(thread_key, None)
+        if entry is None and self.namespace is not None:
+            entry = compiled_store.load(self.namespace, key)
         if entry is None:
             entry = make()
+            if self.namespace is not None:
+                compiled_store.save(self.namespace, key, entry)
+        key = thread_key
         with self._lock:
             self._entries[key] = entry
             while len(self._entries) > self.size:

@@ -41,6 +41,7 @@ from .subproblem import (
     LENGTH_UNIT,
     SPEED_UNIT,
     SolverError,
+    compile_now,
     kinematics,
     solve_problem,
     trajectory_values,
@@ -201,7 +202,7 @@ def _tracking_key(s: Scenario, floor: bool) -> tuple:
 
 def _tracking_qp(s: Scenario, floor: bool) -> _TrackingQP:
     """This thread's compiled tracking QP of ``s``'s kinematics (:data:`TRACKING`), its parameters to be set."""
-    return TRACKING.get(_tracking_key(s, floor), lambda: _make_tracking_qp(s, floor))
+    return TRACKING.get(_tracking_key(s, floor), lambda: compile_now(_make_tracking_qp(s, floor)))
 
 
 def _make_tracking_qp(s: Scenario, floor: bool) -> _TrackingQP:
@@ -218,7 +219,7 @@ def _make_tracking_qp(s: Scenario, floor: bool) -> _TrackingQP:
 
 
 #: The compiled tracking QPs, one per kinematics (and floor), least recently used dropped first.
-TRACKING = CompiledCache(COMPILED_CACHE_SIZE)
+TRACKING = CompiledCache(COMPILED_CACHE_SIZE, namespace="tracking")
 COMPILED_CACHES.append(TRACKING)
 
 
