@@ -787,3 +787,39 @@ def test_the_generator_s_own_sessions_are_lowered_and_the_server_s_is_not():
         for p in (server, browser):
             p.kill()
             p.wait()
+
+
+#: How far (figure fraction) a fixed panel edge may lie on the tight side of what tight_layout finds,
+#: and the most it may give away on the roomy side.
+LAYOUT_TOLERANCE, LAYOUT_ROOM = 0.01, 0.05
+#: Each edge's roomy direction: +1 when a larger value leaves the texts more room.
+ROOMY = dict(left=1, right=-1, top=-1, bottom=1, wspace=1)
+
+
+@pytest.mark.parametrize("case,radius", [(1, 0.0), (4, 0.0), (4, 60.0)])
+def test_the_projector_layout_is_what_tight_layout_finds_and_keeps_the_panels_apart(case, radius):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from ueejam.classroom import render
+    from ueejam.plotting import style
+
+    s = ueejam.paper_case(case, dt=5.0, jammer_radius=radius)
+    sols = {alg: ueejam.solve(s, alg) for alg in ueejam.ALGORITHMS}
+    with style("projector"):
+        fixed = render.draw(Figure(), s, sols, projector=True)
+        measured = render.draw(Figure(), s, sols)
+        for edge, roomy in ROOMY.items():
+            room = roomy * (getattr(fixed.subplotpars, edge) - getattr(measured.subplotpars, edge))
+            assert -LAYOUT_TOLERANCE <= room <= LAYOUT_ROOM, edge
+        gaps = []
+        for fig in (fixed, measured):
+            renderer = FigureCanvasAgg(fig).get_renderer()
+            map_box, speed_box = (ax.get_tightbbox(renderer) for ax in fig.axes)  # titles, labels: pixels
+            gaps.append(speed_box.x0 - map_box.x1)  # < 0 where the map's title reaches over the speed panel's label
+        renderer = FigureCanvasAgg(fixed).get_renderer()
+        for ax in fixed.axes:
+            box = ax.get_tightbbox(renderer)
+            assert box.x0 >= 0 and box.x1 <= fixed.bbox.width and box.y1 <= fixed.bbox.height
+            assert box.y0 >= fixed.legends[0].get_window_extent(renderer).y1  # above the legend
+        assert gaps[0] >= gaps[1] - 1  # the panels at least as far apart as tight_layout puts them (px)

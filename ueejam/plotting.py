@@ -349,13 +349,13 @@ def plot_trajectories(
     return ax
 
 
-def shared_legend(fig: Figure, axes, ncol: int = 4, inside: bool = False):
+def shared_legend(fig: Figure, axes, ncol: int = 4, inside: bool = False, tight: bool = True):
     """One legend under all the panels of ``fig``, with each label of ``axes`` once (in order).
 
     By default the legend hangs below the figure, which grows to hold it when saved with
     ``bbox_inches="tight"`` (as the book shows figures). ``inside=True`` puts it at the
     bottom of the figure and lays the panels out above it, for a figure saved at its own
-    size (animation frames).
+    size (animation frames); with ``tight=False`` the caller lays them out.
     """
     handles: dict[str, object] = {}
     for ax in np.atleast_1d(axes).ravel():
@@ -366,8 +366,8 @@ def shared_legend(fig: Figure, axes, ncol: int = 4, inside: bool = False):
             list(handles.values()), list(handles), loc="upper center", bbox_to_anchor=(0.5, 0.0), ncol=ncol
         )
     legend = fig.legend(list(handles.values()), list(handles), loc="lower center", ncol=ncol)
-    # the legend's height is measured by the figure's renderer: no draw of the whole figure first
-    fig.tight_layout(rect=(0, legend.get_window_extent().height / fig.bbox.height, 1, 1))
+    if tight:  # the legend's height is measured by the figure's renderer: no draw of the whole figure first
+        fig.tight_layout(rect=(0, legend.get_window_extent().height / fig.bbox.height, 1, 1))
     return legend
 
 

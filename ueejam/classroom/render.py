@@ -49,6 +49,11 @@ WORST_COLUMN = (
         "every slot (ueejam.evaluate_worst_case), at most the EE of any placement",
     ),
 )
+#: The explorer's panels in the projector style, as fractions of its figure: what ``tight_layout`` finds for
+#: every scenario (``tests/test_classroom.py`` checks), fixed, since finding it is 40 % of a figure's time.
+#: The bottom is the legend's height plus ``bottom``.
+PROJECTOR_LAYOUT = dict(left=0.14, right=0.965, top=0.826, wspace=0.35, bottom=0.186)
+
 #: Number formats of the columns in :func:`metrics_html` (the rest as text).
 _FORMATS = dict(
     energy_efficiency="{:.4f}",
@@ -128,11 +133,12 @@ def metrics_html(scenario: Scenario | None, rows: Sequence[dict[str, Any]]) -> s
     )
 
 
-def draw(fig: Figure, scenario: Scenario | None, solutions: Mapping[str, Solution]) -> Figure:
+def draw(fig: Figure, scenario: Scenario | None, solutions: Mapping[str, Solution], projector: bool = False) -> Figure:
     """Draw the map of ``scenario`` with the trajectories (left) and the speed profiles (right) into ``fig``.
 
     ``fig`` is cleared first; its size and text follow the current matplotlib style. With
-    ``scenario`` None the map stays empty.
+    ``scenario`` None the map stays empty. ``projector=True`` (the projector style's figure of
+    :func:`figure_png`) lays the panels out by :data:`PROJECTOR_LAYOUT` instead of measuring.
     """
     fig.clear()
     ax_map, ax_speed = fig.subplots(1, 2)
@@ -156,7 +162,11 @@ def draw(fig: Figure, scenario: Scenario | None, solutions: Mapping[str, Solutio
     legend = ax_map.get_legend()
     if legend is not None:  # one legend for both panels, under them
         legend.remove()
-        shared_legend(fig, ax_map, ncol=4, inside=True)
+        legend = shared_legend(fig, ax_map, ncol=4, inside=True, tight=not projector)
+        if projector:
+            layout = dict(PROJECTOR_LAYOUT)
+            layout["bottom"] += legend.get_window_extent().height / fig.bbox.height
+            fig.subplots_adjust(**layout)
     else:
         fig.tight_layout()
     return fig
@@ -182,7 +192,7 @@ def figure_png(
 def _png(scenario: Scenario | None, solutions: Mapping[str, Solution], dpi: float | None) -> bytes:
     buf = io.BytesIO()
     with style("projector"):
-        draw(Figure(), scenario, solutions).savefig(buf, format="png", dpi=dpi)
+        draw(Figure(), scenario, solutions, projector=True).savefig(buf, format="png", dpi=dpi)
     return buf.getvalue()
 
 
