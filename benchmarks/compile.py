@@ -104,6 +104,34 @@ print(json.dumps(dict(
 """
 
 
+# Table I's floor at --jobs 1: the seconds a process needs before its first solve (the interpreter and the
+# imports) and inside Clarabel's solve() for Table I's solves, by this tree's code in a fresh process.
+FLOOR_WORKER = r"""
+import json, time
+t0 = time.perf_counter()
+import ueejam
+from ueejam.paper.table1 import run_table1
+imports = time.perf_counter() - t0
+t0 = time.perf_counter()
+solutions = run_table1(jobs=1, cache=False, progress=False)
+print(json.dumps(dict(
+    imports=imports, solve=time.perf_counter() - t0, solves=sum(s.total_solves for s in solutions.values()),
+    clarabel=sum(s.total_solver_time for s in solutions.values()),
+)))
+"""
+
+
+def table1_floor(tree: Path, store: Path | None) -> dict:
+    """Table I at ``--jobs 1`` in one fresh process: its imports, its solves' wall and Clarabel's time in them."""
+    t0 = time.perf_counter()
+    out, _ = _run(tree, ["-c", "pass"])
+    startup = time.perf_counter() - t0
+    out, _ = _run(tree, ["-c", FLOOR_WORKER], store)
+    row = json.loads(out.strip().splitlines()[-1])
+    row["startup"] = startup
+    return row
+
+
 def _env(tree: Path, store: Path | None) -> dict:
     """The environment of a run of ``tree``: its code first on the path, no result cache, the compiled problems'
     store ``store`` (:mod:`ueejam.compiled_store`; None: none, which a base tree without a store ignores)."""
@@ -368,6 +396,14 @@ def run_bench_compile(base: Path, jobs: int = 1, changes: int = 12, repeat: int 
             breakdown(ROOT, case, filled)
         table1_cli(ROOT, jobs, filled)
         cases, cli, cli_runs, table1_diff = _cold_runs(trees, filled, jobs, repeat)
+        floor = table1_floor(ROOT, filled)
+    print(
+        f"   Table I's floor (this tree, stored): the interpreter {floor['startup']:.1f} s, the imports "
+        f"{floor['imports']:.1f} s, Clarabel's solve() {floor['clarabel']:.1f} s of the solves' "
+        f"{floor['solve']:.1f} s ({floor['solves']} solves): a change outside the solver makes the base's "
+        f"{cli['base']:.1f} s at most {cli['base'] / (floor['startup'] + floor['imports'] + floor['clarabel']):.2f}x "
+        "as fast"
+    )
     gauges.append(host_loop_s())
     gauges.append(host_loop_s())
     exp = {name: explorer(tree, changes) for name, tree in trees.items()}
@@ -411,6 +447,8 @@ def run_bench_compile(base: Path, jobs: int = 1, changes: int = 12, repeat: int 
             table1_cli_s=cli,
             table1_cli_runs_s=cli_runs,
             table1_largest_difference=table1_diff,
+            table1_floor=floor,
+            variants={name: tree for name, (tree, _) in VARIANTS.items()},
             explorer=dict(changes=changes, **exp),
             compiled_memory=memory,
             alternatives=alts,
