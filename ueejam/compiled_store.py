@@ -10,7 +10,7 @@ it back from here takes about 0.01 s, and the loaded problem solves to the same 
 Each entry is one compiled object (a :class:`ueejam.subproblem.Subproblem`, a tracking QP of
 :mod:`ueejam.initial`) pickled with cloudpickle and compressed, in a file named by the
 hash of its key and of :func:`fingerprint`: the versions of Python and of the libraries
-that make the problem, and the source of ``ueejam`` itself, so that a change of either
+that make the problem, and the source of ueejam's core modules, so that a change of either
 never reads an old entry. Files are written whole (a temporary file, then a rename), so
 processes may share the directory; a file that does not load is removed and compiled
 again. The directory holds at most :data:`STORE_MB` megabytes: the least recently used
@@ -61,12 +61,14 @@ def directory() -> Path | None:
 
 @functools.cache
 def fingerprint() -> str:
-    """The hash of what makes a compiled problem: Python's and :data:`LIBRARIES`' versions, and ueejam's source."""
+    """The hash of what makes a compiled problem: Python's and :data:`LIBRARIES`' versions, and the source of
+    ueejam's core (the modules of ``ueejam/`` itself: the layers above, ``classroom`` and ``paper``, build no
+    problem and the core imports none of them, ``tests/test_layers.py``)."""
     h = hashlib.sha256(platform.python_version().encode())
     for name in LIBRARIES:
         h.update(f"{name}={metadata.version(name)}".encode())
     package = Path(__file__).resolve().parent
-    for path in sorted(package.rglob("*.py")):
+    for path in sorted(package.glob("*.py")):
         h.update(path.relative_to(package).as_posix().encode())
         h.update(path.read_bytes())
     return h.hexdigest()
