@@ -23,6 +23,8 @@ from ueejam.classroom.hub import (
     hub_record,
     install_app,
     prestart,
+    servers_table,
+    side_by_side,
     singleuser_args,
     sizing_table,
     start_student,
@@ -85,7 +87,13 @@ def test_the_lecturer_service_and_its_role_exist_only_with_its_token(tmp_path, m
     role = next(r for r in c.JupyterHub.load_roles if r["name"] == "ueejam-lecturer")
     assert role["services"] == ["ueejam-lecturer"]
     assert sorted(role["scopes"]) == sorted(LECTURER_SCOPES)
-    assert sorted(LECTURER_SCOPES) == ["admin:users", "read:servers", "start:servers", "users:activity"]
+    assert sorted(LECTURER_SCOPES) == [
+        "access:servers",
+        "admin:users",
+        "read:servers",
+        "start:servers",
+        "users:activity",
+    ]
     from jupyterhub.scopes import scope_definitions
 
     assert set(LECTURER_SCOPES) <= set(scope_definitions)  # names the installed JupyterHub knows
@@ -121,6 +129,9 @@ class _FakeHub:
                 if self.headers["Authorization"] != "token the-token":
                     return self._answer(403, {"message": "forbidden"})
                 parts = self.path.split("/")  # "", "hub", "api", "users", name, "server" | "activity"
+                if parts[1] == "user":  # "", "user", name, "ueejam", "pool": the student's server (the proxy's)
+                    ready = fake.users.get(parts[2]) == "ready"
+                    return self._answer(200, {"ready": int(ready), "starting": int(not ready), "taken": 0})
                 name = parts[4] if len(parts) > 4 else None
                 if self.command == "POST" and self.path == "/hub/api/users":
                     for n in body["usernames"]:
@@ -168,6 +179,8 @@ def test_prestart_creates_the_missing_accounts_starts_every_server_and_waits_unt
         assert [p for p, _ in activity] == [f"/hub/api/users/{n}/activity" for n in ("ann", "ben", "cy")]
         assert set(activity[0][1]) == {"servers"} and activity[0][1]["servers"][""]["last_activity"].endswith("Z")
         assert {auth for *_, auth in hub.requests} == {"token the-token"}
+        pools = [path for method, path, *_ in hub.requests if method == "GET" and path.startswith("/user/")]
+        assert pools == [f"/user/{n}/ueejam/pool" for n in ("ann", "ben", "cy")]  # each explorer has run
 
 
 def test_prestart_names_the_students_not_ready_in_time_and_a_refusal():
@@ -176,6 +189,18 @@ def test_prestart_names_the_students_not_ready_in_time_and_a_refusal():
             prestart(hub.url, "the-token", ["ann", "ben", "dan"], timeout_s=0.2, poll_s=0.01, log=lambda *a: None)
         with pytest.raises(RuntimeError, match="the hub refused to read eve \\(403\\): {'message': 'forbidden'}"):
             prestart(hub.url, "a-wrong-token", ["eve"], log=lambda *a: None)
+
+
+def test_prestart_keeps_the_ready_servers_active_while_the_others_start(monkeypatch):
+    import ueejam.classroom.hub as hub_module
+
+    monkeypatch.setattr(hub_module, "MARK_ACTIVE_EVERY_S", 0.0)  # a mark at every look
+    with _FakeHub(never_ready=["dan"]) as hub:
+        with pytest.raises(TimeoutError, match=r"^1 of 3 student servers not ready within 0.3 s: dan$"):
+            prestart(hub.url, "the-token", ["ann", "ben", "dan"], timeout_s=0.3, poll_s=0.01, log=lambda *a: None)
+    marked = [path.split("/")[4] for method, path, *_ in hub.requests if path.endswith("/activity")]
+    assert marked.count("ann") >= 2 and marked.count("ben") >= 2  # the culler's clock kept at zero meanwhile
+    assert "dan" not in marked  # not ready: nothing to keep
 
 
 def test_the_prestart_command_reads_the_token_and_the_class(tmp_path, monkeypatch, capsys):
@@ -236,6 +261,22 @@ def test_the_limits_come_from_the_measured_server_kernel_and_cpu():
     assert size.nodes == 4  # memory: 56.25 GiB on 14.4 GiB a node; CPU: 10 cores on 3.6 a node, 3 nodes
     with pytest.raises(ValueError, match="students must be an integer >= 1, got 0"):
         cluster_sizing(0, lim)
+
+
+def test_the_book_s_side_by_side_table_is_the_last_pair_of_runs_of_one_class(tmp_path):
+    page = (ROOT / "book" / "hub-servers.md").read_text()
+    assert page == servers_table()
+    classroom, hub = side_by_side()
+    assert (classroom["server"], hub["server"]) == ("classroom", "hub")
+    assert all(classroom[k] == hub[k] for k in ("students", "minutes", "behaviour", "seed"))
+    # what book/classroom.md says of the table: both without an error, the hub the slower and the larger
+    assert hub["errors"] == hub["console_errors"] == classroom["errors"] == classroom["console_errors"] == 0
+    assert hub["first"]["p95"] > classroom["first"]["p95"] and hub["update"]["p95"] > classroom["update"]["p95"]
+    assert hub["memory_per_student_mb"] > classroom["memory_per_student_mb"]
+    lone = tmp_path / "hub-bench.json"
+    lone.write_text(json.dumps([dict(hub, students=hub["students"] + 1)] + [classroom]))
+    with pytest.raises(ValueError, match="no hub run with the class server's run of the same class before it"):
+        side_by_side(lone)
 
 
 def test_the_book_s_sizing_table_is_the_one_computed_from_the_hub_s_record():

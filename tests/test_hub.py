@@ -4,9 +4,10 @@ The hub, its proxy and the idle culler run as the deployment sets them up (bench
 loopback ports, a fresh directory, a short cull timeout). Each student signs in with an account of
 their own; the hub spawns their server, which opens on the explorer (Voila's extension). One changes
 T and gets the figure; the other types a refused T and sees the library's message, while the first
-student's page goes on working. A reload keeps each student's own last solved setting (the refused
-one is not kept). No request leaves the machine and no page logs a console error. When the tabs
-close, the culler stops both servers. The hub's bench (``python -m benchmarks classroom --server hub``)
+student's page goes on working. A reload gets the student's own kernel back (the server's pre-run
+kernel, ueejam.classroom.hub_kernels) and keeps their last solved setting (the refused one is not
+kept). No request leaves the machine and no page logs a console error. When the tabs close, the
+culler stops both servers. The hub's bench (``python -m benchmarks classroom --server hub``)
 prints the times; this test asserts none.
 """
 
@@ -76,6 +77,10 @@ def _set_T(page, value: float) -> None:
     readout.evaluate("el => el.blur()")
 
 
+def _kernel_of(page) -> str:
+    return page.evaluate("() => JSON.parse(document.getElementById('jupyter-config-data').textContent).kernelId")
+
+
 def _T(page) -> float:
     return float(page.locator(".ueejam-T .widget-readout").first.inner_text())
 
@@ -111,11 +116,14 @@ def test_two_students_on_a_real_hub_each_in_their_own_server_until_the_culler_fr
             _set_T(alice, 220)
             _wait(alice, log, "alice: T = 220 s, after bob's refusal", a)
 
+            kernels = {"alice": _kernel_of(alice), "bob": _kernel_of(bob)}
             alice.reload()
             _wait(alice, log, "alice's reload")
             assert _T(alice) == 220.0  # her last solved setting, kept in her home
             bob.reload()
             _wait(bob, log, "bob's reload")
+            # each reload got its own kernel back (ueejam.classroom.hub_kernels), not a new run of the notebook
+            assert {"alice": _kernel_of(alice), "bob": _kernel_of(bob)} == kernels
             assert _T(bob) == 200.0  # the refused T was never kept: his last good setting (the notebook's)
 
             kept = json.loads(settings_path(hub.directory / "homes" / "alice").read_text())

@@ -26,6 +26,13 @@ hub:
         - '--VoilaConfiguration.extension_denylist=["jupyterlab-jupytext", "ipylab"]'
         - --VoilaExecutor.iopub_timeout=300
         - --VoilaExecutor.raise_on_iopub_timeout=True
+        - --ServerApp.kernel_manager_class=ueejam.classroom.hub_kernels.HubKernelManager
+        - --ServerApp.jpserver_extensions=ueejam.classroom.hub_kernels=True
+        - --ClassKernelManager.spare_kernels=0
+        - --ClassKernelManager.disconnect_grace=10
+        - --MappingKernelManager.cull_idle_timeout=120
+        - --MappingKernelManager.cull_interval=5
+        - --MappingKernelManager.cull_connected=False
   # a lecture arriving at once: spawns the hub starts at a time
   concurrentSpawnLimit: 64
 
@@ -58,10 +65,10 @@ singleuser:
           - --from
           - /opt/ueejam/class
   memory:
-    guarantee: 368M
-    limit: 832M
+    guarantee: 432M
+    limit: 960M
   cpu:
-    guarantee: 0.1
+    guarantee: 0.05
     limit: 1
   storage:
     type: dynamic

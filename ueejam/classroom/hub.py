@@ -10,18 +10,18 @@ the Zero to JupyterHub chart) build on the pieces here, so the hub serves the ex
   (:data:`ueejam.classroom.server.TEMPLATE`: no request to another host), found through
   ``JUPYTER_PATH`` (:func:`singleuser_environment`), and Voila's settings of the class server
   (:func:`singleuser_args`).
-- **A reload keeps the student's settings.** In a single-user server Voila's extension has
-  no pool of pre-run kernels (that is its standalone app's), so a reload runs the notebook in
-  a fresh kernel. The explorer keeps the student's last solved settings in a file of their own
-  (:data:`ENV_SETTINGS`, in their home: :mod:`ueejam.classroom.settings`) and starts from them;
-  the figure then comes from the class's results. A refused setting is never kept: it stays
-  in that student's page only, and a reload shows their last good result.
+- **A kernel that has run the explorer before its student comes, and a reload that gets it
+  back** (:mod:`ueejam.classroom.hub_kernels`): Voila's extension alone would start a kernel and
+  run the notebook for every page. The explorer also keeps the student's last solved settings
+  in a file of their own (:data:`ENV_SETTINGS`, in their home: :mod:`ueejam.classroom.settings`)
+  and starts from them, so a server started again shows them. A refused setting is never kept:
+  it stays in that student's page only.
 - **Servers started before the lecture** (:func:`prestart`, ``python -m ueejam.classroom.hub
   --prestart``), as the class server starts its kernels before the class: a hub that spawns every
   student's server at their login spawns the whole class in the lecture's first minute.
 - **Limits per student from the bench's measurements** (:func:`student_limits`): memory for
-  the single-user server and two explorer kernels (a reload's new kernel starts before the old
-  one's page has gone), CPU for one solve at a time.
+  the single-user server and two explorer kernels (the page's, and a second tab's), CPU for
+  one solve at a time.
 
 On one machine every student's server runs as the hub's user
 (``SimpleLocalProcessSpawner``), so the class shares one result directory and one solve
@@ -41,6 +41,8 @@ from pathlib import Path
 from ..paper.booktools import BenchResult
 from .server import (
     _THREAD_VARS,
+    CULL_IDLE_S,
+    DISCONNECT_GRACE_S,
     ENV_DIR,
     ENV_SLOTS,
     IOPUB_TIMEOUT_S,
@@ -55,8 +57,7 @@ from .settings import ENV_SETTINGS, SETTINGS_NAME
 APP_NAME = NOTEBOOK.name
 #: Where each student's server opens: the app, rendered by Voila's server extension.
 DEFAULT_URL = f"/voila/render/{APP_NAME}"
-#: Explorer kernels a student may hold at once: the page's, and a reload's new one while the old
-#: one is still shutting down (its page's unload request).
+#: Explorer kernels a student may hold at once: the page's (a reload gets it back), and a second tab's.
 KERNELS_PER_STUDENT = 2
 #: Headroom on a student's measured memory for the limit (a larger figure, a second tab).
 MEMORY_HEADROOM = 1.5
@@ -72,6 +73,17 @@ def singleuser_args() -> list[str]:
         f"--VoilaConfiguration.extension_denylist={json.dumps(list(LAB_ONLY_EXTENSIONS))}",
         f"--VoilaExecutor.iopub_timeout={IOPUB_TIMEOUT_S:g}",
         "--VoilaExecutor.raise_on_iopub_timeout=True",
+        # the explorer run in a kernel of the student's own before they arrive, and a reload given that kernel
+        # back (ueejam.classroom.hub_kernels): no kernel start nor notebook run while a class arrives
+        "--ServerApp.kernel_manager_class=ueejam.classroom.hub_kernels.HubKernelManager",
+        "--ServerApp.jpserver_extensions=ueejam.classroom.hub_kernels=True",
+        "--ClassKernelManager.spare_kernels=0",
+        f"--ClassKernelManager.disconnect_grace={DISCONNECT_GRACE_S:g}",
+        # a closed tab's kernel (a second tab's) is shut down, as on the class server; the server's own
+        # end is the hub's idle culler's
+        f"--MappingKernelManager.cull_idle_timeout={CULL_IDLE_S:g}",
+        f"--MappingKernelManager.cull_interval={max(1, int(DISCONNECT_GRACE_S // 2))}",
+        "--MappingKernelManager.cull_connected=False",
     ]
 
 
@@ -137,7 +149,7 @@ def student_limits(record: dict | None = None) -> StudentLimits:
       and one explorer kernel (the run's median, ``kernel_rss_mb``), rounded up to 16 MiB: what a
       student uses;
     - memory limit: the server and :data:`KERNELS_PER_STUDENT` kernels, times :data:`MEMORY_HEADROOM`,
-      rounded up to 64 MiB: a reload's two kernels at once, and a larger figure;
+      rounded up to 64 MiB: a second tab's kernel, and a larger figure;
     - CPU guarantee: the run's CPU per student (``cpu_per_student``, CPU-s per minute, the hub and
       every server and kernel) as cores, rounded up to 0.05: what a student used on average;
     - CPU limit: one core, what one solve uses (one thread per kernel): a student never waits for
@@ -248,6 +260,48 @@ def sizing_table(students: int = 200, record: dict | None = None) -> str:
     return "\n".join(lines) + "\n"
 
 
+def side_by_side(path: str | Path = HUB_RECORDS) -> tuple[dict, dict]:
+    """The last hub run of the hub bench's records and the class server's run of the same class before it
+    (students, minutes, behaviour and seed): ``python -m benchmarks classroom --server both`` records both."""
+    records = json.loads(Path(path).read_text())
+    same = ("students", "minutes", "behaviour", "seed")
+    for i in range(len(records) - 1, 0, -1):
+        hub = records[i]
+        if hub.get("server") != "hub":
+            continue
+        for before in reversed(records[:i]):
+            if before.get("server") == "classroom" and all(before[k] == hub[k] for k in same):
+                return before, hub
+    raise ValueError(f"no hub run with the class server's run of the same class before it in {path}")
+
+
+def _median_p95(stats: dict, digits: int) -> str:
+    return f"{stats['median']:.{digits}f} s / {stats['p95']:.{digits}f} s"
+
+
+def servers_table(path: str | Path = HUB_RECORDS) -> str:
+    """The Markdown table of ``book/hub-servers.md``: :func:`side_by_side`'s two runs, figure by figure."""
+    runs = side_by_side(path)
+    rows = [
+        ("time to the first figure, median / p95", lambda r: _median_p95(r["first"], 1)),
+        ("a change to its figure, median / p95", lambda r: _median_p95(r["update"], 2)),
+        ("page loads (reloads, second tabs)", lambda r: f"{r['first']['n']} ({r['reloads']}, {r['tabs']})"),
+        ("errors / console errors", lambda r: f"{r['errors']} / {r['console_errors']}"),
+        ("memory per student (peak RSS sum / students)", lambda r: f"{r['memory_per_student_mb']:.0f} MB"),
+        ("server CPU per student", lambda r: f"{r['cpu_per_student']:.2f} CPU-s per minute"),
+        ("warm-up before the class", lambda r: f"{r['warmup_s']:.0f} s"),
+        ("host gauge (a fixed loop, before the run)", lambda r: f"{r['host_loop_s']:.2f} s"),
+    ]
+    c = runs[0]
+    head = f"{c['students']} {c['behaviour']} students for {c['minutes']:g} min ({c['date'][:10]})"
+    lines = [
+        f"| {head} | `ueejam classroom` | JupyterHub |",
+        "| --- | --- | --- |",
+        *(f"| {label} | {cell(runs[0])} | {cell(runs[1])} |" for label, cell in rows),
+    ]
+    return "\n".join(lines) + "\n"
+
+
 #: Flight times pre-warmed for an image (``--prewarm``): the app's own and a coarse grid around it.
 PREWARM_T = (160.0, 180.0, 200.0, 220.0, 240.0)
 
@@ -297,10 +351,14 @@ ENV_LECTURER_TOKEN = "UEEJAM_HUB_LECTURER_TOKEN"
 #: The lecturer service's scopes (JupyterHub 6): create the class's accounts ("admin:users": the
 #: only scope of POST /hub/api/users), start their servers ("start:servers", not "servers", which
 #: could stop them too), read whether each is ready ("read:servers") and start the culler's clock
-#: once the class is ready ("users:activity").
-LECTURER_SCOPES = ("admin:users", "start:servers", "read:servers", "users:activity")
+#: once the class is ready ("users:activity"), and ask each server whether its explorer has run
+#: ("access:servers": :func:`pool_warm`; it reaches the students' servers, as the lecturer's own token would).
+LECTURER_SCOPES = ("admin:users", "start:servers", "read:servers", "users:activity", "access:servers")
 #: Seconds :func:`prestart` waits for every server: a class spawning at once on a small machine is slow.
 PRESTART_TIMEOUT_S = 900.0
+#: Seconds between :func:`prestart`'s marks of the ready servers as active while the others start: well
+#: under any idle timeout of the culler, so no server is culled before the class arrives.
+MARK_ACTIVE_EVERY_S = 15.0
 
 
 def _hub_api(hub_url: str, token: str, method: str, path: str, body=None, timeout: float = 60.0):
@@ -341,14 +399,16 @@ def prestart(
     server and every kernel in the lecture's first minute, on the cores the class is using.
     With ``token`` (of the "ueejam-lecturer" service, :data:`LECTURER_SCOPES`) this creates the
     accounts of ``students`` (names) that do not exist, asks for each one's server (the hub
-    spawns them, ``concurrent_spawn_limit`` at a time: the rest are asked again), waits until every one is ready, then
+    spawns them, ``concurrent_spawn_limit`` at a time: the rest are asked again), waits until every one is ready
+    and has run the explorer in its student's kernel (:func:`pool_warm`), then
     marks each server active now: the idle culler counts a server nobody has opened as idle since
-    its last activity, so the class has the culler's timeout from the end of this call to arrive.
+    its last activity, so the class has the culler's timeout from the end of this call to arrive
+    (and while the others start, every :data:`MARK_ACTIVE_EVERY_S` seconds, the ready ones are
+    marked too: a slow start would otherwise see its first servers culled).
     Raises TimeoutError naming the students whose server was not ready within ``timeout_s``,
     and RuntimeError on a refused request.
     """
     import time
-    from datetime import UTC, datetime
     from urllib.parse import quote
 
     names = list(dict.fromkeys(students))
@@ -368,6 +428,14 @@ def prestart(
             raise RuntimeError(f"the hub refused to create {len(missing)} users ({status}): {answer}")
         log(f"created {len(missing)} accounts")
     to_start, waiting = list(names), set(names)
+    marked = time.monotonic()
+
+    def keep_ready_alive() -> None:
+        nonlocal marked
+        if time.monotonic() - marked > MARK_ACTIVE_EVERY_S:
+            mark_active(hub_url, token, [n for n in names if n not in waiting])
+            marked = time.monotonic()
+
     while True:
         for name in list(to_start):
             status, answer = _hub_api(hub_url, token, "POST", f"/users/{quote(name)}/server")
@@ -377,10 +445,16 @@ def prestart(
             if status not in (201, 202, 400):
                 raise RuntimeError(f"the hub refused to start {name}'s server ({status}): {answer}")
             to_start.remove(name)
+            if status == 201:
+                waiting.discard(name)
+            keep_ready_alive()  # each request waits for a spawn's first seconds: a class's take minutes
         for name in sorted(waiting.difference(to_start)):
             status, user = _hub_api(hub_url, token, "GET", f"/users/{quote(name)}")
-            if status == 200 and (user.get("servers") or {}).get("", {}).get("ready"):
+            server = (user.get("servers") or {}).get("") if status == 200 else None
+            if server and server.get("ready"):
                 waiting.discard(name)
+            elif status == 200 and server is None:  # its spawn failed, or it was stopped: ask again
+                to_start.append(name)
         if not waiting:
             break
         if time.monotonic() - t0 > timeout_s:
@@ -388,15 +462,61 @@ def prestart(
                 f"{len(waiting)} of {len(names)} student servers not ready within {timeout_s:g} s: "
                 + ", ".join(sorted(waiting))
             )
+        keep_ready_alive()
         time.sleep(poll_s)  # polling interval of the hub's user models
-    now = datetime.now(UTC).isoformat().replace("+00:00", "Z")
-    body = {"servers": {"": {"last_activity": now}}}
-    unmarked = [n for n in names if _hub_api(hub_url, token, "POST", f"/users/{quote(n)}/activity", body)[0] != 200]
+    log(f"{len(names)} student servers up after {time.monotonic() - t0:.0f} s; waiting for their explorers")
+    cold = set(names)  # each server's explorer kernel runs the notebook before its student comes
+    while cold:
+        for name in sorted(cold):
+            if pool_warm(hub_url, token, name):
+                cold.discard(name)
+        if not cold:
+            break
+        if time.monotonic() - t0 > timeout_s:
+            raise TimeoutError(
+                f"{len(cold)} of {len(names)} student explorers not run within {timeout_s:g} s: "
+                + ", ".join(sorted(cold))
+            )
+        keep_ready_alive()
+        time.sleep(poll_s)
+    unmarked = mark_active(hub_url, token, names)
     if unmarked:  # not fatal: their culler's clock runs from the server's start
         log(f"could not mark {len(unmarked)} servers active (the token's scopes?): {', '.join(unmarked)}")
     took = time.monotonic() - t0
     log(f"{len(names)} student servers ready after {took:.0f} s")
     return took
+
+
+def mark_active(hub_url: str, token: str, names: list[str]) -> list[str]:
+    """Mark the servers of ``names`` active now (the idle culler's clock starts again); the names refused."""
+    from datetime import UTC, datetime
+    from urllib.parse import quote
+
+    now = datetime.now(UTC).isoformat().replace("+00:00", "Z")
+    body = {"servers": {"": {"last_activity": now}}}
+    return [n for n in names if _hub_api(hub_url, token, "POST", f"/users/{quote(n)}/activity", body)[0] != 200]
+
+
+def pool_warm(hub_url: str, token: str, name: str) -> bool:
+    """Whether ``name``'s server has run the explorer in its kernel (:mod:`ueejam.classroom.hub_kernels`'s
+    pool): ready, or taken by its student already; a server without that pool (404) counts as warm."""
+    import urllib.error
+    import urllib.request
+    from urllib.parse import quote
+
+    from .hub_kernels import POOL_PATH
+
+    req = urllib.request.Request(
+        f"{hub_url.rstrip('/')}/user/{quote(name)}/{POOL_PATH}", headers={"Authorization": f"token {token}"}
+    )
+    try:
+        with urllib.request.urlopen(req, timeout=60) as r:
+            pool = json.loads(r.read())
+    except urllib.error.HTTPError as e:
+        return e.code == 404
+    except (OSError, ValueError):
+        return False
+    return pool.get("ready", 0) > 0 or pool.get("taken", 0) > 0
 
 
 def class_names(spec: str) -> list[str]:
