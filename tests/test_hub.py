@@ -5,8 +5,8 @@ loopback ports, a fresh directory, a short cull timeout). Each student signs in 
 their own; the hub spawns their server, which opens on the explorer (Voila's extension). One changes
 T and gets the figure; the other types a refused T and sees the library's message, while the first
 student's page goes on working. A reload gets the student's own kernel back (the server's pre-run
-kernel, ueejam.classroom.hub_kernels) and keeps their last solved setting (the refused one is not
-kept). No request leaves the machine and no page logs a console error. When the tabs close, the
+kernel, ueejam.classroom.hub_kernels), the page as they left it; a refused setting is never kept
+for a new kernel. No request leaves the machine and no page logs a console error. When the tabs close, the
 culler stops both servers. The hub's bench (``python -m benchmarks classroom --server hub``)
 prints the times; this test asserts none.
 """
@@ -121,13 +121,15 @@ def test_two_students_on_a_real_hub_each_in_their_own_server_until_the_culler_fr
             _wait(alice, log, "alice's reload")
             assert _T(alice) == 220.0  # her last solved setting, kept in her home
             bob.reload()
-            _wait(bob, log, "bob's reload")
+            # his own kernel back, so his page as he left it: the refusal and its message, his T still typed
+            _wait(bob, log, "bob's reload", state="error")
+            assert message in bob.inner_text(_STATE) and _T(bob) == value
             # each reload got its own kernel back (ueejam.classroom.hub_kernels), not a new run of the notebook
             assert {"alice": _kernel_of(alice), "bob": _kernel_of(bob)} == kernels
-            assert _T(bob) == 200.0  # the refused T was never kept: his last good setting (the notebook's)
 
             kept = json.loads(settings_path(hub.directory / "homes" / "alice").read_text())
             assert kept["T"] == 220.0
+            # the refused T was never kept: a new kernel (a culled server's) starts from his last good setting
             assert not settings_path(hub.directory / "homes" / "bob").is_file() or (
                 json.loads(settings_path(hub.directory / "homes" / "bob").read_text())["T"] == 200.0
             )

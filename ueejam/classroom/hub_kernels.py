@@ -72,6 +72,13 @@ class HubKernelManager(_VoilaPooled):
         if os.path.isfile(os.path.join(self.root_dir, APP_NAME)):
             self.fill_if_needed(delay=0, notebook_name=APP_NAME)
 
+    def get_pool_size(self, notebook_name: str) -> int:
+        """At least 1 once the app has been rendered: Voila's handler asks the pool (and so this manager's
+        :meth:`get_rendered_notebook`, which hands a reload its kernel back) only while it reports a kernel,
+        and here the pool is empty once the student has taken theirs."""
+        size = super().get_pool_size(notebook_name)
+        return max(size, 1) if notebook_name in self.notebook_data else size
+
     def pool_state(self) -> dict:
         """Kernels of the app ready in the pool, and starting."""
         pool = self._pools.get(APP_NAME, [])
