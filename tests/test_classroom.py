@@ -823,3 +823,24 @@ def test_the_projector_layout_is_what_tight_layout_finds_and_keeps_the_panels_ap
             assert box.x0 >= 0 and box.x1 <= fixed.bbox.width and box.y1 <= fixed.bbox.height
             assert box.y0 >= fixed.legends[0].get_window_extent(renderer).y1  # above the legend
         assert gaps[0] >= gaps[1] - 1  # the panels at least as far apart as tight_layout puts them (px)
+
+
+def test_a_page_that_finds_the_pool_empty_gets_a_kernel_even_with_no_spares_kept():
+    """A hub student's server keeps no spare (``spare_kernels=0``): Voila fills a pool only up to its size,
+    so a second tab found an empty pool and an error page; the page asking gets one kernel all the same."""
+    from types import SimpleNamespace
+
+    from ueejam.classroom.voila_kernels import ClassKernelManager
+
+    sizes = []
+    manager = SimpleNamespace(kernel_pools_config={"default": {"pool_size": 0}}, _watch_pools=lambda: None)
+
+    def voila_fill(delay, notebook_name):
+        sizes.append((manager.kernel_pools_config["default"]["pool_size"], delay, notebook_name))
+
+    ClassKernelManager._fill_one(manager, voila_fill, "explorer-app.ipynb")
+    assert sizes == [(1, 0, "explorer-app.ipynb")]  # one kernel, now
+    assert manager.kernel_pools_config == {"default": {"pool_size": 0}}  # and still no spare kept after it
+    manager.kernel_pools_config = {"default": {"pool_size": 3}}  # the class server's spares: as they are
+    ClassKernelManager._fill_one(manager, voila_fill, "explorer-app.ipynb")
+    assert sizes[-1] == (3, 0, "explorer-app.ipynb")

@@ -170,8 +170,7 @@ class ClassKernelManager(AsyncMappingKernelManager):
                     self.log.warning(message)
                     raise ClassFull(message)
                 if not pool:
-                    voila_fill(delay=0, notebook_name=notebook_name)
-                    self._watch_pools()
+                    self._fill_one(voila_fill, notebook_name)
             render_task, rendered_cache, kernel_id = await voila_get(notebook_name, *args, **kwargs)
             # safe from the culler until its page connects: a refill handed out between two cull passes
             # is never seen in the pool by note_handed_out, and would be culled under a page still loading
@@ -179,6 +178,19 @@ class ClassKernelManager(AsyncMappingKernelManager):
             return asyncio.ensure_future(self._recorded(kernel_id, render_task)), rendered_cache, kernel_id
 
         self.fill_if_needed, self.get_rendered_notebook = fill_if_needed, get_rendered_notebook
+
+    def _fill_one(self, voila_fill, notebook_name: str) -> None:
+        """One kernel into the empty pool of ``notebook_name`` for the page asking, whatever the spares'
+        number (Voila fills up to it, and a hub student's server keeps none)."""
+        config = self.kernel_pools_config
+        default = config.get("default", {})
+        if default.get("pool_size", 1) < 1:
+            self.kernel_pools_config = {**config, "default": {**default, "pool_size": 1}}
+        try:
+            voila_fill(delay=0, notebook_name=notebook_name)
+        finally:
+            self.kernel_pools_config = config
+        self._watch_pools()
 
     async def _recorded(self, kernel_id: str, render_task: asyncio.Task):
         """Voila's render task, unchanged for its page, keeping the whole page for a reload."""
