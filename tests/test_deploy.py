@@ -185,8 +185,9 @@ def test_prestart_creates_the_missing_accounts_starts_every_server_and_waits_unt
 
 def test_prestart_names_the_students_not_ready_in_time_and_a_refusal():
     with _FakeHub(never_ready=["ben", "dan"]) as hub:
-        with pytest.raises(TimeoutError, match=r"^2 of 3 student servers not ready within 0.2 s: ben, dan$"):
-            prestart(hub.url, "the-token", ["ann", "ben", "dan"], timeout_s=0.2, poll_s=0.01, log=lambda *a: None)
+        # 2 s: many looks at 0.01 s apart (ann is ready at her second), even on a loaded machine
+        with pytest.raises(TimeoutError, match=r"^2 of 3 student servers not ready within 2 s: ben, dan$"):
+            prestart(hub.url, "the-token", ["ann", "ben", "dan"], timeout_s=2.0, poll_s=0.01, log=lambda *a: None)
         with pytest.raises(RuntimeError, match="the hub refused to read eve \\(403\\): {'message': 'forbidden'}"):
             prestart(hub.url, "a-wrong-token", ["eve"], log=lambda *a: None)
 
@@ -196,8 +197,8 @@ def test_prestart_keeps_the_ready_servers_active_while_the_others_start(monkeypa
 
     monkeypatch.setattr(hub_module, "MARK_ACTIVE_EVERY_S", 0.0)  # a mark at every look
     with _FakeHub(never_ready=["dan"]) as hub:
-        with pytest.raises(TimeoutError, match=r"^1 of 3 student servers not ready within 0.3 s: dan$"):
-            prestart(hub.url, "the-token", ["ann", "ben", "dan"], timeout_s=0.3, poll_s=0.01, log=lambda *a: None)
+        with pytest.raises(TimeoutError, match=r"^1 of 3 student servers not ready within 2 s: dan$"):
+            prestart(hub.url, "the-token", ["ann", "ben", "dan"], timeout_s=2.0, poll_s=0.01, log=lambda *a: None)
     marked = [path.split("/")[4] for method, path, *_ in hub.requests if path.endswith("/activity")]
     assert marked.count("ann") >= 2 and marked.count("ben") >= 2  # the culler's clock kept at zero meanwhile
     assert "dan" not in marked  # not ready: nothing to keep

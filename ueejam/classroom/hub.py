@@ -436,6 +436,15 @@ def prestart(
             mark_active(hub_url, token, [n for n in names if n not in waiting])
             marked = time.monotonic()
 
+    def next_look(left: set, what: str) -> None:
+        """Wait ``poll_s`` for the students ``left`` (``what`` they are not yet), or raise past the timeout."""
+        if time.monotonic() - t0 > timeout_s:
+            raise TimeoutError(
+                f"{len(left)} of {len(names)} student {what} within {timeout_s:g} s: " + ", ".join(sorted(left))
+            )
+        keep_ready_alive()
+        time.sleep(poll_s)  # polling interval of the hub's user models and of the servers' pools
+
     while True:
         for name in list(to_start):
             status, answer = _hub_api(hub_url, token, "POST", f"/users/{quote(name)}/server")
@@ -457,28 +466,14 @@ def prestart(
                 to_start.append(name)
         if not waiting:
             break
-        if time.monotonic() - t0 > timeout_s:
-            raise TimeoutError(
-                f"{len(waiting)} of {len(names)} student servers not ready within {timeout_s:g} s: "
-                + ", ".join(sorted(waiting))
-            )
-        keep_ready_alive()
-        time.sleep(poll_s)  # polling interval of the hub's user models
+        next_look(waiting, "servers not ready")
     log(f"{len(names)} student servers up after {time.monotonic() - t0:.0f} s; waiting for their explorers")
     cold = set(names)  # each server's explorer kernel runs the notebook before its student comes
-    while cold:
-        for name in sorted(cold):
-            if pool_warm(hub_url, token, name):
-                cold.discard(name)
+    while True:
+        cold.difference_update([name for name in sorted(cold) if pool_warm(hub_url, token, name)])
         if not cold:
             break
-        if time.monotonic() - t0 > timeout_s:
-            raise TimeoutError(
-                f"{len(cold)} of {len(names)} student explorers not run within {timeout_s:g} s: "
-                + ", ".join(sorted(cold))
-            )
-        keep_ready_alive()
-        time.sleep(poll_s)
+        next_look(cold, "explorers not run")
     unmarked = mark_active(hub_url, token, names)
     if unmarked:  # not fatal: their culler's clock runs from the server's start
         log(f"could not mark {len(unmarked)} servers active (the token's scopes?): {', '.join(unmarked)}")
