@@ -3,8 +3,8 @@
 Voila 0.5 pre-runs ("preheats") kernels only in its standalone app: its jupyter_server extension,
 which a hub's single-user server runs, starts a kernel and runs the notebook when the page is asked
 for. A class arriving on a hub so paid, per student and on the class's cores, for a Python start, the
-explorer's imports and the notebook's first run while every page waited (the hub bench, 30 students:
-first figure median 80 s against 1.8 s on ``ueejam classroom``). Here the single-user server does
+explorer's imports and the notebook's first run while every page waited (``python -m benchmarks
+classroom --server both`` measures the two servers with the same class). Here the single-user server does
 what the class server does (:mod:`ueejam.classroom.voila_kernels`), for one student:
 
 - :class:`HubKernelManager` (``ServerApp.kernel_manager_class``) is Voila's pooling manager on
