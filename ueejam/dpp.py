@@ -77,7 +77,7 @@ class CompiledCache:
     ``make()`` when there is none; the least recently used entry goes when there are more than
     ``size``. Keying by thread means two threads never set one problem's parameters at once.
     With a ``namespace``, an entry this process does not hold is first looked for on disk,
-    and one it makes is kept there for the other processes (:mod:`ueejam.compiled_store`);
+    and one it makes is kept there for the other processes (``ueejam.compiled_store``);
     ``make`` then returns it compiled.
     """
 

@@ -438,7 +438,7 @@ def shape_key(scenario: Scenario, objective, bound_height: bool) -> tuple:
 #: ``python -m benchmarks compile`` measures the resident memory of the largest (Table I's case 4), which
 #: bounds the 16, and the tracking QPs of :mod:`ueejam.initial` (16 more, of the kinematics alone) need less.
 COMPILED_CACHE_SIZE = 16
-#: The compiled subproblems of :func:`compiled` (kept on disk too, :mod:`ueejam.compiled_store`).
+#: The compiled subproblems of :func:`compiled` (kept on disk too, ``ueejam.compiled_store``).
 COMPILED = CompiledCache(COMPILED_CACHE_SIZE, namespace="subproblem")
 
 
@@ -458,7 +458,7 @@ def compiled(scenario: Scenario, point: ExpansionPoint, objective="ee", bound_he
 def compile_now(compiled_problem):
     """Have cvxpy compile ``compiled_problem.problem`` for the library's solver now (its parameters need no
     values); returns the argument. A solve then only sets the parameters, and a copy kept on disk
-    (:mod:`ueejam.compiled_store`) is kept compiled."""
+    (``ueejam.compiled_store``) is kept compiled."""
     compiled_problem.problem.get_problem_data(SOLVER)
     return compiled_problem
 
