@@ -28,8 +28,10 @@ pytestmark = [pytest.mark.server, pytest.mark.browser]
 
 #: Seconds a page may take (a spawn, the notebook's run and a solve on two shared cores).
 APP_TIMEOUT_MS = 300_000
-#: The test hub's idle timeout: short, so the culler's work is seen within the test.
-CULL_S = 30
+#: The test hub's idle timeout: short, so the culler's work is seen within the test, but longer than a
+#: first figure on a fresh machine (an empty store of compiled problems, the book building beside it): a
+#: kernel busy solving sends no message, and the culler took a server whose page still waited at 30 s.
+CULL_S = 90
 
 
 def require_hub() -> None:
