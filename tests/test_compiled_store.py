@@ -130,3 +130,18 @@ def test_a_solve_gives_the_same_design_from_an_empty_and_from_a_filled_store(sma
     second = ueejam.solve(small, "max-ee", cache=False)
     assert second.metrics.energy_efficiency == first.metrics.energy_efficiency
     np.testing.assert_array_equal(second.q, first.q)
+
+
+def test_a_write_that_fails_leaves_no_partial_file(tmp_path, monkeypatch):
+    store = tmp_path / "compiled"
+    monkeypatch.setenv(compiled_store.STORE_ENV, str(store))
+    compiled_store._warn_unwritable.cache_clear()
+
+    def full_disk(*args):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(compiled_store.os, "replace", full_disk)
+    with pytest.warns(RuntimeWarning, match=r"compiled problems are not kept in .*No space left on device"):
+        compiled_store.save("test", ("key",), {"entry": 1})
+    assert list(store.iterdir()) == []  # neither the entry nor its temporary file
+    compiled_store._warn_unwritable.cache_clear()

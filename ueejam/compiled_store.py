@@ -3,9 +3,9 @@
 cvxpy compiles a parameterised problem once per process (:class:`ueejam.dpp.CompiledCache`),
 but each process starts empty: the 20 notebooks of the book, the tests' workers, a sweep's
 workers, each student's kernel in the classroom and every command-line run compile the
-same few shapes again. Compiling one of Table I's subproblems takes about 0.1 s; loading
-it back from here takes about 0.01 s, and the loaded problem solves to the same last digit
-(``tests/test_compiled_store.py``).
+same few shapes again. Loading a problem back from here is much cheaper than compiling it
+(``python -m benchmarks compile`` measures both), and the loaded problem solves to the same
+last digit (``tests/test_compiled_store.py``).
 
 Each entry is one compiled object (a :class:`ueejam.subproblem.Subproblem`, a tracking QP of
 :mod:`ueejam.initial`) pickled with cloudpickle and compressed, in a file named by the
@@ -112,12 +112,16 @@ def save(namespace: str, key: Any, entry: Any) -> None:
     if folder is None:
         return
     blob = zlib.compress(cloudpickle.dumps((lin_utils.ID_COUNTER.count, entry)), 1)
+    temporary = None
     try:
         folder.mkdir(parents=True, exist_ok=True)
         with tempfile.NamedTemporaryFile(dir=folder, suffix=".tmp", delete=False) as f:
+            temporary = Path(f.name)
             f.write(blob)
-        os.replace(f.name, _path(folder, namespace, key))
+        os.replace(temporary, _path(folder, namespace, key))
     except OSError as exc:
+        if temporary is not None:
+            temporary.unlink(missing_ok=True)  # a partly written file (a full disk) is not left behind
         _warn_unwritable(str(folder), str(exc))
         return
     prune(folder)
