@@ -275,6 +275,7 @@ def compiled_memory(copies: int = 3) -> dict:
 #: Alternatives of item 3 of issue 31, each a change to one solve of the case-4 subproblem (label, change).
 ALTERNATIVES = (
     ("the project's settings", {}),
+    ("Clarabel: iterative_refinement_enable=False", {"iterative_refinement_enable": False}),
     ("Clarabel: direct_solve_method='faer'", {"direct_solve_method": "faer"}),
     ("Clarabel: equilibrate_enable=False", {"equilibrate_enable": False}),
     ("Clarabel: presolve_enable=False", {"presolve_enable": False}),
@@ -289,32 +290,48 @@ def alternatives(repeat: int = 5) -> list[dict]:
     On the subproblem (25) of Table I's case 4 at the straight line (N = 400, M = 3), lambda = 3.
     Each round solves every alternative once, in turn, so that the machine's changing load
     falls on all of them alike. ``value_change`` is the optimum's relative change from the
-    project's settings.
+    project's settings. ``slack_gap`` is the largest relative gap of the slack L to its bound
+    (13), 1 / (P_s g_su) at the solution's q, in the first solve of the book's slack-variables
+    page (case 1, dt = 0.5 s, from the straight line at its EE): the objective of (25) presses L
+    onto the bound, so the gap is how accurate the solution is in a direction that moves the
+    optimum little, and the page asserts it below 1e-3.
     """
 
     import cvxpy as cp
+    import numpy as np
 
     import ueejam
-    from ueejam.subproblem import ExpansionPoint, build, solve_problem
+    from ueejam import model
+    from ueejam.subproblem import ExpansionPoint, build, solve_problem, trajectory_values
 
-    s = ueejam.paper_case(4)
-    line = ueejam.straight_line(s)
-    sp = build(s, ExpansionPoint.at(s, line.q, line.v))
-    sp.lam.value = 3.0
-    runs = []
-    for label, change in ALTERNATIVES:
-        if change == "drop (21)":
-            kept = [c for key, group in sp.constraints.items() if key != "(21)" for c in group]
-            runs.append((label, cp.Problem(sp.problem.objective, kept), {}))
-        else:
-            runs.append((label, sp.problem, change))
-    times: dict[str, list[float]] = {label: [] for label, _, _ in runs}
+    def problems(s: ueejam.Scenario, lam: float):
+        line = ueejam.straight_line(s)
+        sp = build(s, ExpansionPoint.at(s, line.q, line.v))
+        sp.lam.value = lam
+        for label, change in ALTERNATIVES:
+            if change == "drop (21)":
+                kept = [c for key, group in sp.constraints.items() if key != "(21)" for c in group]
+                yield label, sp, cp.Problem(sp.problem.objective, kept), {}
+            else:
+                yield label, sp, sp.problem, change
+
+    runs = list(problems(ueejam.paper_case(4), 3.0))
+    times: dict[str, list[float]] = {label: [] for label, *_ in runs}
     values, iterations = {}, {}
     for _ in range(repeat):
-        for label, problem, options in runs:
+        for label, _, problem, options in runs:
             solve_problem(problem, label, **options)
             times[label].append(problem.solver_stats.solve_time)
             values[label], iterations[label] = problem.value, problem.solver_stats.num_iters
+    s1 = ueejam.paper_case(1, dt=0.5)
+    line = ueejam.straight_line(s1)
+    gaps = {}
+    for label, sp, problem, options in problems(
+        s1, ueejam.evaluate(s1, line.q, line.v, line.a).table1_energy_efficiency
+    ):
+        solve_problem(problem, label, **options)
+        q = trajectory_values(sp.variables["q"], sp.variables["v"], sp.variables["a"])[0]
+        gaps[label] = float(np.max(np.abs(sp.variables["L"].value * model.signal_power(s1, q) - 1)))  # L vs (13)
     reference = values[runs[0][0]]
     return [
         dict(
@@ -322,8 +339,9 @@ def alternatives(repeat: int = 5) -> list[dict]:
             clarabel_s=statistics.median(times[label]),
             iterations=iterations[label],
             value_change=values[label] / reference - 1,
+            slack_gap=gaps[label],
         )
-        for label, _, _ in runs
+        for label, *_ in runs
     ]
 
 
@@ -397,13 +415,15 @@ def run_bench_compile(base: Path, jobs: int = 1, changes: int = 12, repeat: int 
         table1_cli(ROOT, jobs, filled)
         cases, cli, cli_runs, table1_diff = _cold_runs(trees, filled, jobs, repeat)
         floor = table1_floor(ROOT, filled)
-    print(
-        f"   Table I's floor (this tree, stored): the interpreter {floor['startup']:.1f} s, the imports "
-        f"{floor['imports']:.1f} s, Clarabel's solve() {floor['clarabel']:.1f} s of the solves' "
-        f"{floor['solve']:.1f} s ({floor['solves']} solves): a change outside the solver makes the base's "
-        f"{cli['base']:.1f} s at most {cli['base'] / (floor['startup'] + floor['imports'] + floor['clarabel']):.2f}x "
-        "as fast"
-    )
+        base_floor = table1_floor(base, None)
+    for name, row in (("this tree, stored", floor), ("the base", base_floor)):
+        print(
+            f"   Table I's floor ({name}): the interpreter {row['startup']:.1f} s, the imports "
+            f"{row['imports']:.1f} s, Clarabel's solve() {row['clarabel']:.1f} s of the solves' "
+            f"{row['solve']:.1f} s ({row['solves']} solves): at most "
+            f"{cli['base'] / (row['startup'] + row['imports'] + row['clarabel']):.2f}x as fast as the base's "
+            f"{cli['base']:.1f} s with these solves"
+        )
     gauges.append(host_loop_s())
     gauges.append(host_loop_s())
     exp = {name: explorer(tree, changes) for name, tree in trees.items()}
@@ -425,7 +445,7 @@ def run_bench_compile(base: Path, jobs: int = 1, changes: int = 12, repeat: int 
     for row in alts:
         print(
             f"   {row['label']:<46} Clarabel {row['clarabel_s']:.3f} s, {row['iterations']} iterations, "
-            f"optimum {row['value_change']:+.1e}"
+            f"optimum {row['value_change']:+.1e}, L's gap to (13) {row['slack_gap']:.1e}"
         )
     gauges.append(host_loop_s())
     cones = cone_ordering()
@@ -448,6 +468,7 @@ def run_bench_compile(base: Path, jobs: int = 1, changes: int = 12, repeat: int 
             table1_cli_runs_s=cli_runs,
             table1_largest_difference=table1_diff,
             table1_floor=floor,
+            table1_base_floor=base_floor,
             variants={name: tree for name, (tree, _) in VARIANTS.items()},
             explorer=dict(changes=changes, **exp),
             compiled_memory=memory,
