@@ -24,6 +24,7 @@ import re
 import shutil
 import subprocess
 import urllib.parse
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -89,30 +90,34 @@ def _png_name(rel: str) -> str:
     return rel.replace("/", "-").replace(".html", ".png")
 
 
+def _visit(built_book: Path, server: str, width: int) -> dict:
+    """Every page opened once at ``width``, as a reader opens it, and screenshot (one browser of its own)."""
+    seen = {}
+    with chromium_page(width=width, height=900) as page:
+        for rel in _pages(built_book):
+            _open(page, f"{server}/{rel}")
+            math = page.locator(".MathJax, .MathJax_Display, mjx-container").count() > 0
+            seen[rel] = dict(layout=overflowing(page), images=page.eval_on_selector_all("article img", IMAGES_JS))
+            seen[rel]["math"] = math
+            _shot(page, str(width), _png_name(rel))
+        return dict(
+            pages=seen, console_errors=list(page.console_errors), blocked_requests=sorted(set(page.blocked_requests))
+        )
+
+
 @pytest.fixture(scope="module")
 def visits(built_book, server) -> dict:
     """Every page opened once at each width of :data:`WIDTHS`, as a reader opens it, and screenshot.
+
+    The widths are visited at once, each in a browser of its own (a thread each: Playwright's sync API
+    allows one instance per thread), so that the two browsers share the machine's cores.
 
     Returns width -> dict with ``pages`` (page -> its ``layout`` (``overflowing``), ``images``
     (:data:`IMAGES_JS`) and ``math`` (typeset equations found)), ``console_errors`` and
     ``blocked_requests`` of the whole visit.
     """
-    out = {}
-    for width in WIDTHS:
-        seen = {}
-        with chromium_page(width=width, height=900) as page:
-            for rel in _pages(built_book):
-                _open(page, f"{server}/{rel}")
-                math = page.locator(".MathJax, .MathJax_Display, mjx-container").count() > 0
-                seen[rel] = dict(layout=overflowing(page), images=page.eval_on_selector_all("article img", IMAGES_JS))
-                seen[rel]["math"] = math
-                _shot(page, str(width), _png_name(rel))
-            out[width] = dict(
-                pages=seen,
-                console_errors=list(page.console_errors),
-                blocked_requests=sorted(set(page.blocked_requests)),
-            )
-    return out
+    with ThreadPoolExecutor(max_workers=len(WIDTHS), thread_name_prefix="visit") as pool:
+        return dict(zip(WIDTHS, pool.map(lambda width: _visit(built_book, server, width), WIDTHS)))
 
 
 def test_every_page_fits_its_column_loads_its_images_and_logs_no_error(visits, server):

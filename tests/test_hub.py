@@ -6,8 +6,9 @@ their own; the hub spawns their server, which opens on the explorer (Voila's ext
 T and gets the figure; the other types a refused T and sees the library's message, while the first
 student's page goes on working. A reload gets the student's own kernel back (the server's pre-run
 kernel, ueejam.classroom.hub_kernels), the page as they left it; a refused setting is never kept
-for a new kernel. No request leaves the machine and no page logs a console error. When the tabs close, the
-culler stops both servers. The hub's bench (``python -m benchmarks classroom --server hub``)
+for a new kernel. No request leaves the machine and no page logs a console error. While they work, the
+test marks their servers active, as the lecturer's pre-start does; when the tabs close, the culler stops
+both servers. The hub's bench (``python -m benchmarks classroom --server hub``)
 prints the times; this test asserts none.
 """
 
@@ -15,6 +16,7 @@ from __future__ import annotations
 
 import json
 import os
+import threading
 import time
 
 import pytest
@@ -22,16 +24,20 @@ from browser_support import chromium_page, require_chromium, watch
 
 from benchmarks.classroom import _STATE, _STATE_JS, HUB_CULL_S, INVALID, _free_ports, server_log_errors
 from benchmarks.hub import HUB_MISSING, PASSWORD, hub_installed, hub_servers, start_hub, stop_hub, wait_for_hub
-from ueejam.classroom.hub import settings_path
+from ueejam.classroom.hub import mark_active, settings_path
 
 pytestmark = [pytest.mark.server, pytest.mark.browser]
 
 #: Seconds a page may take (a spawn, the notebook's run and a solve on two shared cores).
 APP_TIMEOUT_MS = 300_000
-#: The test hub's idle timeout: short, so the culler's work is seen within the test, but longer than a
-#: first figure on a fresh machine (an empty store of compiled problems, the book building beside it): a
-#: kernel busy solving sends no message, and the culler took a server whose page still waited at 30 s.
-CULL_S = 90
+#: The test hub's idle timeout: short, so that the culler's work is seen within the test. While the
+#: students work, the test marks their servers active every :data:`IN_SESSION_S` seconds, as the lecturer's
+#: pre-start does (``ueejam.classroom.hub.mark_active``): a kernel busy solving sends no message, and a
+#: first figure on a fresh machine (an empty store of compiled problems, the book building beside it) has
+#: taken longer than 30 s, long enough for a short culler to take a server whose page still waited.
+CULL_S = 20
+#: How often the test marks the running servers active while the students work.
+IN_SESSION_S = 5.0
 
 
 def require_hub() -> None:
@@ -79,6 +85,29 @@ def _set_T(page, value: float) -> None:
     readout.evaluate("el => el.blur()")
 
 
+class _InSession:
+    """Marks every running server of ``hub`` active each :data:`IN_SESSION_S` s until :meth:`end` (a thread)."""
+
+    def __init__(self, hub):
+        self.hub, self.refused, self._end = hub, [], threading.Event()
+        self._thread = threading.Thread(target=self._run, name="in-session", daemon=True)
+        self._thread.start()
+
+    def _run(self) -> None:
+        while not self._end.wait(IN_SESSION_S):
+            self.refused += mark_active(self.hub.url, self.hub.lecturer_token, sorted(hub_servers(self.hub)))
+
+    def stop(self) -> None:
+        """Stop marking: the culler's clock runs from the servers' own last activity."""
+        self._end.set()
+        self._thread.join()
+
+    def end(self) -> None:
+        """Stop marking, and check that no mark was refused."""
+        self.stop()
+        assert not self.refused, f"the hub refused to mark {sorted(set(self.refused))} active"
+
+
 def _kernel_of(page) -> str:
     return page.evaluate("() => JSON.parse(document.getElementById('jupyter-config-data').textContent).kernelId")
 
@@ -95,8 +124,10 @@ def test_two_students_on_a_real_hub_each_in_their_own_server_until_the_culler_fr
     log = tmp_path / "hub.log"
     with open(log, "w") as out:
         hub = start_hub(tmp_path / "hub", _free_ports(3), CULL_S, out)
+    session = None
     try:
         wait_for_hub(hub)
+        session = _InSession(hub)
         with chromium_page(tmp_path, timeout_ms=APP_TIMEOUT_MS) as alice:
             bob = _second_student(alice)
             _sign_in(alice, hub, "alice")
@@ -135,6 +166,7 @@ def test_two_students_on_a_real_hub_each_in_their_own_server_until_the_culler_fr
             assert not settings_path(hub.directory / "homes" / "bob").is_file() or (
                 json.loads(settings_path(hub.directory / "homes" / "bob").read_text())["T"] == 200.0
             )
+            session.end()
             for page in (alice, bob):
                 assert page.blocked_requests == []  # nothing asked of another host
                 assert page.console_errors == []
@@ -146,6 +178,8 @@ def test_two_students_on_a_real_hub_each_in_their_own_server_until_the_culler_fr
         assert running == {}, f"the culler left {sorted(running)} running\n{log.read_text()[-4000:]}"
         print(f"both servers culled {time.monotonic() - t_closed:.0f} s after the tabs closed")
     finally:
+        if session is not None:
+            session.stop()
         stop_hub(hub)
     errors = server_log_errors(log.read_text(), hub=True)
     assert errors == [], "\n".join(errors)
