@@ -31,6 +31,9 @@ import numpy as np
 #: ``benchmarks/results/`` (not in the wheel). The book's build (``book/_ext/bench_results.py``) and the
 #: tests (``tests/conftest.py``) set it; a caller outside them passes a record's path instead.
 BENCH_RESULTS_ENV = "UEEJAM_BENCH_RESULTS"
+#: The largest relative gap of a slack to its bound at which the book calls the slack on the bound
+#: (tight): the slack-variables page's checks, and the performance page's weighing of a looser solve.
+TIGHT_GAP = 1e-3
 
 
 @dataclass(frozen=True)
