@@ -294,7 +294,7 @@ def alternatives(repeat: int = 5) -> list[dict]:
     (13), 1 / (P_s g_su) at the solution's q, in the first solve of the book's slack-variables
     page (case 1, dt = 0.5 s, from the straight line at its EE): the objective of (25) presses L
     onto the bound, so the gap is how accurate the solution is in a direction that moves the
-    optimum little, and the page asserts it below 1e-3.
+    optimum little, and the page asserts it below ``ueejam.paper.booktools.TIGHT_GAP``.
     """
 
     import cvxpy as cp
