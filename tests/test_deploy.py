@@ -204,6 +204,19 @@ def test_prestart_keeps_the_ready_servers_active_while_the_others_start(monkeypa
     assert "dan" not in marked  # not ready: nothing to keep
 
 
+def test_prestart_says_when_the_hub_refuses_to_keep_a_ready_server_active(monkeypatch):
+    import ueejam.classroom.hub as hub_module
+
+    monkeypatch.setattr(hub_module, "MARK_ACTIVE_EVERY_S", 0.0)
+    monkeypatch.setattr(hub_module, "mark_active", lambda url, token, names: list(names))  # every mark refused
+    lines = []
+    with _FakeHub(never_ready=["dan"]) as hub:
+        with pytest.raises(TimeoutError, match=r"^1 of 3 student servers not ready within 2 s: dan$"):
+            prestart(hub.url, "the-token", ["ann", "ben", "dan"], timeout_s=2.0, poll_s=0.01, log=lines.append)
+    refused = [line.partition(": ")[2] for line in lines if line.startswith("could not mark")]
+    assert refused and set(", ".join(refused).split(", ")) == {"ann", "ben"}  # the ready ones, each said
+
+
 def test_the_prestart_command_reads_the_token_and_the_class(tmp_path, monkeypatch, capsys):
     roster = tmp_path / "class.txt"
     roster.write_text("ann\n\nben \n")

@@ -433,7 +433,8 @@ def prestart(
     def keep_ready_alive() -> None:
         nonlocal marked
         if time.monotonic() - marked > MARK_ACTIVE_EVERY_S:
-            mark_active(hub_url, token, [n for n in names if n not in waiting])
+            if refused := mark_active(hub_url, token, [n for n in names if n not in waiting]):
+                log(f"could not mark {len(refused)} ready servers active (the token's scopes?): {', '.join(refused)}")
             marked = time.monotonic()
 
     def next_look(left: set, what: str) -> None:
